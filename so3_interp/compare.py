@@ -66,12 +66,12 @@ class Candidate:
 
     @property
     def max(self) -> float:  # noqa: A003 - the report's own word, as total and mean
-        """The largest d(t_i)."""
+        """Return the largest d(t_i)."""
         return float(np.max(self.distances))
 
     @property
     def mean(self) -> float:
-        """The mean of d(t_i)."""
+        """Return the mean of d(t_i)."""
         return float(np.mean(self.distances))
 
     @property
@@ -125,7 +125,7 @@ class Comparison:
 
     @property
     def best(self) -> Candidate:
-        """The candidate with the smallest total; on a tie the first in table order."""
+        """Return the candidate with the smallest total; on a tie the first in table order."""
         return self.select()
 
     def select(self, transition: str = 'best', combination: str = 'best') -> Candidate:

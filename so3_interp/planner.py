@@ -57,7 +57,7 @@ class Plan:
 
     @property
     def ok(self) -> bool:
-        """True unless the request was refused."""
+        """Return True unless the request was refused."""
         return self.level != 'ERROR'
 
 

@@ -1,8 +1,15 @@
-"""Shared pytest configuration: one reproducible hypothesis profile for the whole suite."""
+"""Shared pytest configuration: DDS on loopback, one reproducible hypothesis profile."""
 
 import os
+from pathlib import Path
 
 from hypothesis import HealthCheck, Phase, settings
+from so3_interp.ros_env import local_ros_environment
+
+# Before any test module loads rclpy, and inherited by the nodes the tests start: DDS on
+# loopback, in a domain of this run's own (SO3_INTERP_DOMAIN_ID chooses one).
+os.environ.update(local_ros_environment(Path(__file__).resolve().parents[1], os.getpid(),
+                                        os.environ))
 
 # derandomize: every run (CI or local) draws the same examples, so a failure reproduces.
 # deadline=None: timings on a loaded CI machine are no test of correctness.

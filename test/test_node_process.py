@@ -1,0 +1,215 @@
+"""
+The node as users run it: a process of its own, clients in this one.
+
+The node starts through the entry point ``ros2 run`` uses, ``so3_interp.node:main``: the
+``so3-interp-node`` script beside this interpreter (pip), else ``lib/so3_interp/interpolator``
+of the ament prefix (colcon).  Needs rclpy; skipped with the reason elsewhere, which
+``.ci/run`` counts as a failure.  DDS is on loopback (conftest.py).
+"""
+
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sysconfig
+import time
+from typing import List, Tuple
+
+import numpy as np
+import pytest
+
+os.environ['ROS_PYTHON_CHECK_FIELDS'] = '1'  # before any message module loads
+rclpy = pytest.importorskip(
+    'rclpy', reason="rclpy is not importable: pip install '.[ros]' or source a ROS 2 Jazzy setup")
+
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402, I100
+from geometry_msgs.msg import PoseArray, QuaternionStamped  # noqa: E402
+from nav_msgs.srv import GetPlan  # noqa: E402
+from rclpy.context import Context  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from std_msgs.msg import Float64MultiArray  # noqa: E402
+from test_node import (Harness, LATCHED, quaternion, report_values, request,  # noqa: E402
+                       same_rotation, stamp_ns, THESIS_GOAL, THESIS_START, zyz_degrees)
+
+ROOT = Path(__file__).resolve().parents[1]
+#: Node processes per signal in test_signal_ends_the_node_cleanly.
+TRIES = 3
+#: The longest a signalled node may take to exit (s).
+EXIT_WITHIN = 2.0
+
+
+def node_executable() -> Path:
+    """Return the node's executable, as pip or colcon installed it."""
+    pip = Path(sysconfig.get_path('scripts')) / 'so3-interp-node'
+    if pip.is_file():
+        return pip
+    try:
+        from ament_index_python.packages import get_package_prefix
+        return Path(get_package_prefix('so3_interp')) / 'lib' / 'so3_interp' / 'interpolator'
+    except (ImportError, LookupError):
+        pytest.skip("the node is not installed: pip install '.[ros]', or colcon build and "
+                    'source install/setup.bash')
+
+
+def run_node(namespace: str, *arguments: str) -> subprocess.Popen:
+    """Start the node under ``namespace``, with more ROS arguments."""
+    return subprocess.Popen(
+        [str(node_executable()), '--ros-args', '-r', f'__ns:={namespace}', *arguments],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def finish(process: subprocess.Popen, timeout: float = 30.0) -> Tuple[str, str]:
+    """Wait for the node's exit and return its stdout and stderr; kill it if it hangs."""
+    try:
+        return process.communicate(timeout=timeout)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+
+
+class Client(Harness):
+    """Harness's client side, talking to a node in another process."""
+
+    def connect(self, timeout: float = 30.0) -> None:
+        self._service = self.client.create_client(GetPlan, self.topic('interpolate'))
+        assert self._service.wait_for_service(timeout_sec=timeout), 'the node did not come up'
+
+
+def namespace_of(test) -> str:
+    name = f'/proc_{os.getpid()}_{test.node.name}'
+    return ''.join(c if c.isalnum() or c in '/_' else '_' for c in name)
+
+
+@pytest.fixture
+def context():
+    ctx = Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    ctx.try_shutdown()
+
+
+@pytest.fixture
+def start_node(context, request):
+    """Start the node with ROS arguments; return a client connected to it."""
+    started: List[Tuple[subprocess.Popen, Client]] = []
+
+    def start(*arguments: str) -> Client:
+        namespace = namespace_of(request)
+        process = run_node(namespace, *arguments)
+        client = Client(context, namespace)
+        started.append((process, client))
+        client.connect()
+        return client
+
+    yield start
+    for process, client in started:
+        client.close()
+        process.send_signal(signal.SIGINT)
+        finish(process)
+
+
+# --- the service and the topics, across processes ----------------------------------------
+
+def test_thesis_request_and_every_topic_reach_another_process(start_node):
+    ros = start_node('-p', 'parameterization:=ZYZ', '-p', 'duration:=0.5')
+    stream = ros.subscribe(QuaternionStamped, 'orientation')
+    distances = ros.subscribe(Float64MultiArray, 'distance')
+    response = ros.call(request(frame='odom', stamp=(50, 0)))
+    poses = response.plan.poses
+    assert len(poses) == 100 and response.plan.header.frame_id == 'odom'
+    assert np.allclose(quaternion(poses[0].pose.orientation), THESIS_START, atol=1e-12)
+    assert same_rotation(quaternion(poses[-1].pose.orientation), THESIS_GOAL)
+    assert ros.spin_until(lambda: len(stream) == 100 and distances, timeout=10.0)
+    assert [stamp_ns(m.header) for m in stream] == [stamp_ns(p.header) for p in poses]
+    assert len(distances[-1].data) == 100
+    # ~/path and ~/report are latched: subscribers that join after the answer still get them.
+    paths = ros.subscribe(PoseArray, 'path', LATCHED)
+    reports = ros.subscribe(DiagnosticArray, 'report', LATCHED)
+    assert ros.spin_until(lambda: paths and reports)
+    assert [quaternion(p.orientation).tolist() for p in paths[-1].poses] == \
+        [quaternion(p.pose.orientation).tolist() for p in poses]
+    values = report_values(reports[-1])
+    assert (values['combination'], values['transition']) == ('SSS', '1A1B')
+    assert round(float(values['total']), 4) == 17.4897  # thesis Table 5.1, our reproduction
+    assert sum(distances[-1].data) == pytest.approx(float(values['total']), rel=1e-12)
+
+
+def test_params_file_and_overrides(start_node, tmp_path):
+    config = (ROOT / 'config' / 'so3_interp.yaml').read_text()
+    assert 'frame_id: map' in config and 'samples: 100' in config
+    mine = tmp_path / 'params.yaml'
+    mine.write_text(config.replace('frame_id: map', 'frame_id: base')
+                    .replace('samples: 100', 'samples: 9'))
+    ros = start_node('--params-file', str(mine), '-p', 'samples:=7', '-p', 'norm:=inf',
+                     '-p', 'parameterization:=XYZ', '-p', 'stream:=burst')
+    stream = ros.subscribe(QuaternionStamped, 'orientation')
+    reports = ros.subscribe(DiagnosticArray, 'report', LATCHED)
+    response = ros.call(request())
+    assert response.plan.header.frame_id == 'base'  # from the file
+    assert len(response.plan.poses) == 7  # -p beats the file
+    assert ros.spin_until(lambda: len(stream) == 7 and reports)
+    values = report_values(reports[-1])
+    assert (values['parameterization'], values['norm']) == ('XYZ', 'inf')
+
+
+@pytest.mark.parametrize('override', ['samples:=1', 'samples:=20.0', 'stream:=sometimes'])
+def test_invalid_override_ends_the_node_with_one_fatal_line(override):
+    process = run_node(f'/proc_bad_{os.getpid()}', '-p', override)
+    out, err = finish(process)
+    assert process.returncode == 1, out + err
+    fatal = [line for line in err.splitlines() if 'FATAL' in line]
+    assert len(fatal) == 1 and override.split(':=')[0] in fatal[0], err
+    assert 'Traceback' not in out + err and 'serving' not in out + err
+
+
+def test_two_clients_calling_at_once_get_their_own_answers(start_node, context):
+    ros = start_node('-p', 'samples:=30', '-p', 'stream:=off')
+    other = Node('so3_interp_other', context=context, namespace=ros.namespace)
+    ros.executor.add_node(other)
+    try:
+        clients = (ros, other.create_client(GetPlan, ros.topic('interpolate')))
+        assert clients[1].wait_for_service(timeout_sec=30.0)
+        for k in range(5):
+            goals = (zyz_degrees(10 * k, 20, 30), zyz_degrees(40, 50 + 10 * k, 60))
+            # Both requests are out before either answer is read.
+            futures = [c.call_async(request(goal=g, stamp=(k + 1, i)))
+                       for i, (c, g) in enumerate(zip(clients, goals))]
+            assert ros.spin_until(lambda: all(f.done() for f in futures))
+            for i, (future, goal) in enumerate(zip(futures, goals)):
+                poses = future.result().plan.poses
+                assert len(poses) == 30 and stamp_ns(poses[0].header) == (k + 1) * 10**9 + i
+                assert same_rotation(quaternion(poses[-1].pose.orientation), goal)
+    finally:
+        ros.executor.remove_node(other)
+        other.destroy_node()
+
+
+# --- shutdown ----------------------------------------------------------------------------
+
+@pytest.mark.parametrize('signum', [signal.SIGINT, signal.SIGTERM])
+def test_signal_ends_the_node_cleanly(context, signum):
+    namespace = f'/proc_signal_{os.getpid()}_{int(signum)}'
+    processes = [run_node(f'{namespace}_{i}', '--params-file',
+                          str(ROOT / 'config' / 'so3_interp.yaml')) for i in range(TRIES)]
+    try:
+        for i, process in enumerate(processes):
+            ros = Client(context, f'{namespace}_{i}')
+            try:
+                ros.connect()
+                assert len(ros.call(request()).plan.poses) == 100
+            finally:
+                ros.close()
+            sent = time.monotonic()
+            process.send_signal(signum)
+            process.wait(timeout=20.0)
+            took = time.monotonic() - sent
+            out, err = finish(process)
+            assert process.returncode == 0, err
+            assert 'Traceback' not in out + err
+            assert took <= EXIT_WITHIN, f'{signum.name}: exit took {took:.2f} s'
+    finally:
+        for process in processes:
+            if process.poll() is None:
+                process.kill()
+                process.communicate()
