@@ -29,12 +29,15 @@ def local_ros_environment(root: Path, pid: int, environ: Mapping[str, str]) -> D
 
     The domain id is ``environ[DOMAIN_VARIABLE]`` if set, else derived from ``pid``, so runs
     of two people on one machine are apart (the ids of two runs collide 1 time in DOMAINS).
-    A ``CYCLONEDDS_URI`` already set is kept.
+    The result sets ``DOMAIN_VARIABLE`` too, so that processes started with it that compute
+    their own environment again stay in the same domain.  A ``CYCLONEDDS_URI`` already set
+    is kept.
     """
     domain = environ.get(DOMAIN_VARIABLE, '') or str(FIRST_DOMAIN + pid % DOMAINS)
     if not domain.isdigit() or int(domain) > 232:
         raise ValueError(f'{DOMAIN_VARIABLE} must be a ROS domain id in [0, 232], got {domain!r}')
-    result = {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST', 'ROS_DOMAIN_ID': domain}
+    result = {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST', 'ROS_DOMAIN_ID': domain,
+              DOMAIN_VARIABLE: domain}
     xml = loopback_file(root)
     if 'CYCLONEDDS_URI' not in environ and xml.is_file():
         result['CYCLONEDDS_URI'] = xml.as_uri()

@@ -7,8 +7,11 @@ from so3_interp.ros_env import (DOMAIN_VARIABLE, DOMAINS, FIRST_DOMAIN, local_ro
 
 def test_localhost_range_and_a_domain_from_the_pid(tmp_path):
     env = local_ros_environment(tmp_path / 'repo', 1234, {})
-    assert env == {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST',
-                   'ROS_DOMAIN_ID': str(FIRST_DOMAIN + 1234 % DOMAINS)}
+    domain = str(FIRST_DOMAIN + 1234 % DOMAINS)
+    assert env == {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST', 'ROS_DOMAIN_ID': domain,
+                   DOMAIN_VARIABLE: domain}
+    # A child computing its environment again stays in the domain.
+    assert local_ros_environment(tmp_path / 'repo', 99, env)['ROS_DOMAIN_ID'] == domain
     ids = {int(local_ros_environment(tmp_path, pid, {})['ROS_DOMAIN_ID']) for pid in range(500)}
     assert ids == set(range(FIRST_DOMAIN, FIRST_DOMAIN + DOMAINS)) and max(ids) <= 101
 

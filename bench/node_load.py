@@ -1,0 +1,306 @@
+#!/usr/bin/env python3
+"""
+The node under load, out of process, against the rclpy floor; the realtime stream; signals.
+
+1. Round trip.  The node runs in its own process (N = 100, stream off), the floor in another:
+   an rclpy GetPlan server that answers with 100 precomputed PoseStamped and, after the
+   response as the node does, publishes precomputed PoseArray, Float64MultiArray and
+   DiagnosticArray messages of the node's sizes, on topics of the same types and QoS.  This
+   process calls the two in turn with the same requests and, as a trajectory consumer,
+   subscribes to both's ~/path, ~/distance and ~/report and waits for all three after each
+   call.  Printed: p50 and p90 round trip (call to response) and the p50 ratio node / floor,
+   for geodesic, ZYZ best of 32, and ZYZ from the identity (a locked start).
+2. The realtime stream at 100 Hz (N = 100, duration 1 s) seen by this process: samples
+   received and the inter-arrival jitter |gap - 1/99 s|, alone and while another process
+   keeps calling the service (with a tolerance that refuses its plans after planning them in
+   full: a served request would preempt the stream, by design).
+3. SIGINT and SIGTERM: status, traceback and time to exit of freshly started nodes.
+
+No assertions on times: it prints figures.  DDS stays on loopback (bench/ros_bench.py).
+
+    python3 bench/node_load.py [--calls 300] [--streams 3] [--signal-tries 20]
+"""
+
+import argparse
+import itertools
+import os
+import signal
+import statistics
+import subprocess
+import sys
+import time
+from typing import Dict, List
+
+# First: ros_bench sets the environment before rclpy loads.
+from ros_bench import (Client, quaternion_request, random_quaternions, rss_kb, start_node,
+                       stop)
+
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: I100
+from geometry_msgs.msg import PoseArray, QuaternionStamped
+from nav_msgs.srv import GetPlan
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from so3_interp.node import (distance_message, fill_poses, LATCHED, report_message, spin)
+from so3_interp.planner import plan, PlanRequest
+from std_msgs.msg import Float64MultiArray, Header
+
+SAMPLES = 100
+IDENTITY = (0.0, 0.0, 0.0, 1.0)
+#: name: (parameterization, start from the identity)
+MODES = {'geodesic': ('geodesic', False), 'ZYZ best of 32': ('ZYZ', False),
+         'ZYZ from the identity (locked)': ('ZYZ', True)}
+TARGETS = {'geodesic': 1.1, 'ZYZ best of 32': 1.3, 'ZYZ from the identity (locked)': 1.5}
+TOPICS = ((PoseArray, 'path', LATCHED), (Float64MultiArray, 'distance', 10),
+          (DiagnosticArray, 'report', LATCHED))
+
+
+def pairs(count: int, locked: bool, seed: int = 7) -> List[GetPlan.Request]:
+    """Build ``count`` requests between seeded random orientations, or from the identity."""
+    q = random_quaternions(np.random.default_rng(seed), 2 * count).reshape(count, 2, 4)
+    return [quaternion_request(IDENTITY if locked else a, b) for a, b in q.tolist()]
+
+
+def serve_floor(namespace: str, parameterization: str, locked: bool) -> int:
+    """Child: the floor server, whose messages are those of one real plan of the mode."""
+    rclpy.init()
+    node = Node('floor', namespace=namespace)
+    request = pairs(1, locked)[0]
+    o0, o1 = request.start.pose.orientation, request.goal.pose.orientation
+    result = plan(PlanRequest(start=(o0.x, o0.y, o0.z, o0.w), goal=(o1.x, o1.y, o1.z, o1.w),
+                              parameterization=parameterization, samples=SAMPLES))
+    header = Header(frame_id='map')
+    response = GetPlan.Response()
+    response.plan.header = header
+    stamps = list(range(SAMPLES))
+    response.plan.poses = fill_poses([], result, 'map', [1] * SAMPLES, stamps)
+    messages = (PoseArray(header=header, poses=[p.pose for p in response.plan.poses]),
+                distance_message(result.distances),
+                report_message('floor: interpolate', result, header))
+    publishers = [node.create_publisher(t, f'~/{name}', qos) for t, name, qos in TOPICS]
+
+    def publish() -> None:
+        for publisher, message in zip(publishers, messages):
+            publisher.publish(message)
+
+    guard = node.create_guard_condition(publish)  # after the response, as the node does
+
+    def answer(_request: GetPlan.Request, _response: GetPlan.Response) -> GetPlan.Response:
+        guard.trigger()
+        return response
+
+    node.create_service(GetPlan, '~/interpolate', answer)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        spin(executor)  # as the node's main() does
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def hammer(namespace: str, seconds: float) -> int:
+    """Child: keep calling the node with requests its tolerance refuses, for ``seconds``."""
+    rclpy.init()
+    client = Client('hammer')
+    service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/interpolate')
+    calls = 0
+    try:
+        if not service.wait_for_service(timeout_sec=30.0):
+            return 1
+        end = time.monotonic() + seconds
+        for request in itertools.cycle(pairs(200, False, seed=11)):
+            if time.monotonic() > end:
+                break
+            request.tolerance = 1e-9
+            if client.call(service, request) is not None:
+                calls += 1
+    finally:
+        client.close()
+        rclpy.try_shutdown()
+    print(f'hammer: {calls} calls in {seconds:.1f} s', flush=True)
+    return 0
+
+
+def percentile(values: List[float], q: float) -> float:
+    return float(np.percentile(values, q))
+
+
+def round_trips(mode: str, calls: int, warmup: int) -> Dict[str, List[float]]:
+    """Time both servers of one mode; check every answer and every topic message arrived."""
+    parameterization, locked = MODES[mode]
+    namespace = f'/bench_load_{os.getpid()}'
+    children = [start_node(namespace, f'parameterization:={parameterization}',
+                           f'samples:={SAMPLES}', 'stream:=off'),
+                subprocess.Popen([sys.executable, __file__, '--floor', namespace,
+                                  '--parameterization', parameterization]
+                                 + (['--locked'] if locked else []))]
+    client = Client('bench_client')
+    try:
+        servers = {'node': 'so3_interp', 'floor': 'floor'}
+        services, received = {}, {}
+        for name, server in servers.items():
+            services[name] = client.node.create_client(
+                GetPlan, f'{namespace}/{server}/interpolate')
+            received[name] = {topic: 0 for _, topic, _ in TOPICS}
+            for msg_type, topic, qos in TOPICS:
+                def count(_message, name=name, topic=topic):
+                    received[name][topic] += 1
+                client.node.create_subscription(
+                    msg_type, f'{namespace}/{server}/{topic}', count, qos)
+            if not services[name].wait_for_service(timeout_sec=30.0):
+                raise SystemExit(f'{name} did not come up')
+        times = {name: [] for name in servers}
+        for i, request in enumerate(pairs(warmup + calls, locked)):
+            for name, service in services.items():
+                expected = {topic: n + 1 for topic, n in received[name].items()}
+                start = time.perf_counter()
+                response = client.call(service, request)
+                elapsed = time.perf_counter() - start
+                if response is None or len(response.plan.poses) != SAMPLES:
+                    raise SystemExit(f'{name}: no plan of {SAMPLES} poses')
+                # The latched topics may skip a message (depth 1); their counts only grow.
+                if not client.wait(lambda: all(received[name][t] >= expected[t]
+                                               for t in expected), 10.0):
+                    raise SystemExit(f'{name}: topics missing after call {i}: {received}')
+                if i >= warmup:
+                    times[name].append(elapsed)
+        times['node_rss_kb'] = [float(rss_kb(children[0].pid))]
+    finally:
+        client.close()
+        for child in children:
+            stop(child)
+    return times
+
+
+def stream_runs(runs: int, loaded: bool) -> List[List[float]]:
+    """Arrival times of the realtime stream (N = 100, 1 s), alone or beside a hammer."""
+    namespace = f'/bench_stream_{os.getpid()}_{int(loaded)}'
+    children = [start_node(namespace, 'parameterization:=ZYZ', f'samples:={SAMPLES}',
+                           'duration:=1.0', 'stream:=realtime')]
+    client = Client('bench_stream')
+    arrivals: List[float] = []
+    try:
+        client.node.create_subscription(QuaternionStamped, f'{namespace}/so3_interp/orientation',
+                                        lambda _m: arrivals.append(time.perf_counter()), 1000)
+        service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/interpolate')
+        if not service.wait_for_service(timeout_sec=30.0):
+            raise SystemExit('the node did not come up')
+        if loaded:
+            children.append(subprocess.Popen([sys.executable, __file__, '--hammer', namespace,
+                                              '--seconds', str(1.5 * runs + 3.0)]))
+            time.sleep(2.0)  # the hammer's start-up and its first calls
+        result = []
+        for request in pairs(runs, False, seed=3):
+            arrivals.clear()
+            if client.call(service, request) is None:
+                raise SystemExit('the stream request got no answer')
+            client.wait(lambda: len(arrivals) >= SAMPLES, 3.0)
+            result.append(list(arrivals))
+            client.wait(lambda: False, 0.2)  # nothing more may come
+            if len(arrivals) != len(result[-1]):
+                raise SystemExit('more samples than N arrived')
+    finally:
+        client.close()
+        for child in children[1:]:
+            child.wait(timeout=60.0)
+        stop(children[0])
+    return result
+
+
+def signal_exits(tries: int) -> None:
+    """Start, call and signal fresh nodes; print the exit figures per signal."""
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        took, bad = [], []
+        for i in range(tries):
+            namespace = f'/bench_signal_{os.getpid()}_{int(signum)}_{i}'
+            process = start_node(namespace, capture=True)
+            client = Client('bench_signal')
+            try:
+                service = client.node.create_client(
+                    GetPlan, f'{namespace}/so3_interp/interpolate')
+                up = service.wait_for_service(timeout_sec=30.0) and client.call(
+                    service, pairs(1, False)[0]) is not None
+            finally:
+                client.close()
+            sent = time.monotonic()
+            process.send_signal(signum)
+            try:
+                out, err = process.communicate(timeout=20.0)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                out, err = process.communicate()
+            took.append(time.monotonic() - sent)
+            if not up or process.returncode != 0 or 'Traceback' in out + err:
+                bad.append(f'try {i}: served {up}, status {process.returncode}')
+        print(f'| {signum.name} | {tries} | {tries - len(bad)} | {statistics.median(took):.2f}'
+              f' | {max(took):.2f} | {"; ".join(bad) or "-"} |')
+
+
+def main() -> int:
+    """Parse the arguments; run the benchmark, or one of its child processes."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser.add_argument('--calls', type=int, default=300, help='timed calls per server')
+    parser.add_argument('--warmup', type=int, default=30)
+    parser.add_argument('--streams', type=int, default=3, help='stream runs, alone and loaded')
+    parser.add_argument('--signal-tries', type=int, default=20, help='nodes per signal')
+    parser.add_argument('--modes', nargs='+', choices=list(MODES), default=list(MODES))
+    parser.add_argument('--floor', metavar='NAMESPACE', help=argparse.SUPPRESS)
+    parser.add_argument('--hammer', metavar='NAMESPACE', help=argparse.SUPPRESS)
+    parser.add_argument('--parameterization', help=argparse.SUPPRESS)
+    parser.add_argument('--locked', action='store_true', help=argparse.SUPPRESS)
+    parser.add_argument('--seconds', type=float, help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.floor:
+        return serve_floor(args.floor, args.parameterization, args.locked)
+    if args.hammer:
+        return hammer(args.hammer, args.seconds)
+    rclpy.init()
+    try:
+        print(f'load average {os.getloadavg()[0]:.2f}; rmw '
+              f'{os.environ.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp (default)")}; '
+              f'ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}')
+        print(f'\n1. Round trip, N = {SAMPLES}, {args.calls} calls each, p50 (p90) ms\n')
+        print('| mode | floor | node | node / floor p50 | target | | node RSS MB |')
+        print('|---|---|---|---|---|---|---|')
+        for mode in args.modes:
+            times = round_trips(mode, args.calls, args.warmup)
+            floor, node = times['floor'], times['node']
+            ratio = statistics.median(node) / statistics.median(floor)
+            print(f'| {mode} | {statistics.median(floor) * 1e3:.3f} '
+                  f'({percentile(floor, 90) * 1e3:.3f}) | {statistics.median(node) * 1e3:.3f} '
+                  f'({percentile(node, 90) * 1e3:.3f}) | {ratio:.2f} | <= {TARGETS[mode]} | '
+                  f'{"met" if ratio <= TARGETS[mode] else "**not met**"} | '
+                  f'{times["node_rss_kb"][0] / 1024:.0f} |', flush=True)
+        if args.streams:
+            period = 1.0 / (SAMPLES - 1)
+            print(f'\n2. Realtime stream, N = {SAMPLES}, duration 1 s, {args.streams} runs; '
+                  f'jitter |gap - {period * 1e3:.2f} ms|, target p99 <= 2 ms\n')
+            print('| load | samples received | jitter p50 ms | p99 ms | max ms | |')
+            print('|---|---|---|---|---|---|')
+            for loaded in (False, True):
+                runs = stream_runs(args.streams, loaded)
+                jitter = [abs(gap - period) for run in runs for gap in np.diff(run).tolist()]
+                got = ', '.join(str(len(run)) for run in runs)
+                p99 = percentile(jitter, 99)
+                met = p99 <= 2e-3 and all(len(run) == SAMPLES for run in runs)
+                print(f'| {"another client calling" if loaded else "alone"} | {got} of '
+                      f'{SAMPLES} each | {percentile(jitter, 50) * 1e3:.3f} | {p99 * 1e3:.3f} | '
+                      f'{max(jitter) * 1e3:.3f} | {"met" if met else "**not met**"} |',
+                      flush=True)
+        if args.signal_tries:
+            print('\n3. Signals: fresh nodes, one call each, then the signal\n')
+            print('| signal | tries | status 0, no traceback | exit s p50 | max | failures |')
+            print('|---|---|---|---|---|---|')
+            signal_exits(args.signal_tries)
+    finally:
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,108 @@
+"""
+What the node benchmarks share: DDS on loopback, the node in its own process, a client.
+
+Importing this module sets the environment (before rclpy loads; children inherit it) and puts
+the repository first on sys.path, so the node and the planner are this tree's.
+"""
+
+import os
+from pathlib import Path
+import subprocess
+import sys
+import time
+from typing import Callable, Optional, Sequence
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from so3_interp.ros_env import local_ros_environment  # noqa: E402
+
+os.environ.update(local_ros_environment(ROOT, os.getpid(), os.environ))
+
+from nav_msgs.srv import GetPlan  # noqa: E402, I100
+import numpy as np  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+
+#: The node's main(), the entry point of `ros2 run so3_interp interpolator` and so3-interp-node.
+NODE_CODE = 'import sys; from so3_interp.node import main; sys.exit(main())'
+
+
+def start_node(namespace: str, *parameters: str, capture: bool = False) -> subprocess.Popen:
+    """Start the node in its own process under ``namespace``, ``-p`` for each parameter."""
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        [str(ROOT)] + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]))
+    arguments = [a for p in parameters for a in ('-p', p)]
+    pipe = subprocess.PIPE if capture else None
+    return subprocess.Popen([sys.executable, '-c', NODE_CODE, '--ros-args',
+                             '-r', f'__ns:={namespace}', *arguments], env=env,
+                            stdout=pipe, stderr=pipe, text=True)
+
+
+def stop(process: subprocess.Popen) -> None:
+    """End a child with SIGTERM, or kill it after 20 s."""
+    if process.poll() is None:
+        process.terminate()
+    try:
+        process.wait(timeout=20.0)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+
+
+def rss_kb(pid: int, field: str = 'VmRSS') -> int:
+    """Return a memory figure of process ``pid`` from /proc (kB): VmRSS, or VmHWM (peak)."""
+    for line in Path(f'/proc/{pid}/status').read_text().splitlines():
+        if line.startswith(field + ':'):
+            return int(line.split()[1])
+    raise ValueError(f'no {field} for process {pid}')
+
+
+def quaternion_request(start: Sequence[float], goal: Sequence[float], frame: str = '',
+                       goal_frame: str = '', tolerance: float = 0.0) -> GetPlan.Request:
+    """Build a GetPlan request between two quaternions (x, y, z, w)."""
+    request = GetPlan.Request()
+    request.tolerance = float(tolerance)
+    request.start.header.frame_id, request.goal.header.frame_id = frame, goal_frame
+    for pose, q in ((request.start, start), (request.goal, goal)):
+        o = pose.pose.orientation
+        o.x, o.y, o.z, o.w = (float(v) for v in q)
+    return request
+
+
+def random_quaternions(rng: np.random.Generator, count: int) -> np.ndarray:
+    """Draw ``count`` Haar-uniform unit quaternions, shape (count, 4)."""
+    q = rng.normal(size=(count, 4))
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+class Client:
+    """One client node and its executor, spun by hand (no spin_until_future_complete)."""
+
+    def __init__(self, name: str) -> None:
+        self.node = Node(name)
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(self.node)
+
+    def wait(self, done: Callable[[], bool], timeout: float) -> bool:
+        """Spin until ``done()`` or ``timeout`` seconds; return ``done()``.
+
+        Not spin_until_future_complete: in Jazzy it adds a done callback to the future on
+        every spin, and those pile up as tasks for the later calls.
+        """
+        deadline = time.perf_counter() + timeout
+        while not done() and time.perf_counter() < deadline:
+            self.executor.spin_once(timeout_sec=min(0.1, timeout))
+        return done()
+
+    def call(self, client, request, timeout: float = 10.0) -> Optional[object]:
+        """Call a service; return its response, or None after ``timeout`` seconds."""
+        future = client.call_async(request)
+        if not self.wait(future.done, timeout):
+            client.remove_pending_request(future)
+            return None
+        return future.result()
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
