@@ -157,16 +157,18 @@ def mixed(soak: Soak, count: int, seed: int) -> None:
         start, goal, goal_frame = boundaries(kind, parameterization, rng)
         request = quaternion_request(start, goal, goal_frame=goal_frame,
                                      frame='map' if goal_frame else '')
-        response = soak.client.call(soak.plan, request, soak.timeout)
-        if response is None:
+        future = soak.send(request)
+        # The node plans meanwhile: the check costs no time on a free core.
+        expected = plan(PlanRequest(start=start.tolist(), goal=goal.tolist(),
+                                    parameterization=parameterization, samples=SMALL))
+        if not soak.client.wait(future.done, soak.timeout):
+            soak.plan.remove_pending_request(future)
             lost += 1
             if soak.process.poll() is not None:
                 print(f'the node died at request {i} (status {soak.process.returncode})')
                 break
             continue
-        expected = plan(PlanRequest(start=start.tolist(), goal=goal.tolist(),
-                                    parameterization=parameterization, samples=SMALL))
-        wrongs += wrong(response, expected, bool(goal_frame))
+        wrongs += wrong(future.result(), expected, bool(goal_frame))
         if i in (mark, count):
             rss.append(rss_kb(soak.process.pid))
     took = time.perf_counter() - started
