@@ -23,6 +23,7 @@ No assertions on times: it prints figures.  DDS stays on loopback (bench/ros_ben
 
 import argparse
 import itertools
+import json
 import os
 import signal
 import statistics
@@ -177,38 +178,62 @@ def round_trips(mode: str, calls: int, warmup: int) -> Dict[str, List[float]]:
     return times
 
 
-def stream_runs(runs: int, loaded: bool) -> List[List[float]]:
-    """Arrival times of the realtime stream (N = 100, 1 s), alone or beside a hammer."""
-    namespace = f'/bench_stream_{os.getpid()}_{int(loaded)}'
-    children = [start_node(namespace, 'parameterization:=ZYZ', f'samples:={SAMPLES}',
-                           'duration:=1.0', 'stream:=realtime')]
-    client = Client('bench_stream')
+def listen(namespace: str, runs: int, seconds: float) -> int:
+    """Child: record when the stream's samples arrive; print them, one list per run, as JSON."""
+    rclpy.init()
+    client = Client('bench_listener')
     arrivals: List[float] = []
     try:
-        client.node.create_subscription(QuaternionStamped, f'{namespace}/so3_interp/orientation',
-                                        lambda _m: arrivals.append(time.perf_counter()), 1000)
+        subscription = client.node.create_subscription(
+            QuaternionStamped, f'{namespace}/so3_interp/orientation',
+            lambda _m: arrivals.append(time.perf_counter()), 1000)
+        if not client.wait(lambda: subscription.get_publisher_count() > 0, 30.0):
+            return 1
+        print('ready', flush=True)
+        client.wait(lambda: len(arrivals) >= runs * SAMPLES, seconds)
+        client.wait(lambda: False, 0.3)  # more than N samples a run would show
+    finally:
+        client.close()
+        rclpy.try_shutdown()
+    breaks = np.flatnonzero(np.diff(arrivals) > 0.3) + 1  # runs are a pause apart
+    print(json.dumps([run.tolist() for run in np.split(np.array(arrivals), breaks)]))
+    return 0
+
+
+def stream_runs(runs: int, loaded: bool) -> List[List[float]]:
+    """
+    Arrival times of the realtime stream (N = 100, 1 s), alone or beside a hammer.
+
+    The listener is a process of its own, not the caller: in the caller, the response (100
+    PoseStamped to deserialize) would delay the first samples.
+    """
+    namespace = f'/bench_stream_{os.getpid()}_{int(loaded)}'
+    node = start_node(namespace, 'parameterization:=ZYZ', f'samples:={SAMPLES}',
+                      'duration:=1.0', 'stream:=realtime')
+    children = [subprocess.Popen([sys.executable, __file__, '--listen', namespace,
+                                  '--runs', str(runs), '--seconds', str(1.5 * runs + 10.0)],
+                                 stdout=subprocess.PIPE, text=True)]
+    client = Client('bench_stream')
+    try:
         service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/interpolate')
-        if not service.wait_for_service(timeout_sec=30.0):
-            raise SystemExit('the node did not come up')
+        if not service.wait_for_service(timeout_sec=30.0) or \
+                children[0].stdout.readline().strip() != 'ready':
+            raise SystemExit('the node or the listener did not come up')
         if loaded:
             children.append(subprocess.Popen([sys.executable, __file__, '--hammer', namespace,
                                               '--seconds', str(1.5 * runs + 3.0)]))
             time.sleep(2.0)  # the hammer's start-up and its first calls
-        result = []
         for request in pairs(runs, False, seed=3):
-            arrivals.clear()
             if client.call(service, request) is None:
                 raise SystemExit('the stream request got no answer')
-            client.wait(lambda: len(arrivals) >= SAMPLES, 3.0)
-            result.append(list(arrivals))
-            client.wait(lambda: False, 0.2)  # nothing more may come
-            if len(arrivals) != len(result[-1]):
-                raise SystemExit('more samples than N arrived')
+            client.wait(lambda: False, 1.5)  # the stream, and a pause
+        result = json.loads(children[0].communicate(timeout=60.0)[0])
     finally:
         client.close()
-        for child in children[1:]:
-            child.wait(timeout=60.0)
-        stop(children[0])
+        for child in children:
+            if child.poll() is None:
+                child.wait(timeout=60.0)
+        stop(node)
     return result
 
 
@@ -251,6 +276,8 @@ def main() -> int:
     parser.add_argument('--modes', nargs='+', choices=list(MODES), default=list(MODES))
     parser.add_argument('--floor', metavar='NAMESPACE', help=argparse.SUPPRESS)
     parser.add_argument('--hammer', metavar='NAMESPACE', help=argparse.SUPPRESS)
+    parser.add_argument('--listen', metavar='NAMESPACE', help=argparse.SUPPRESS)
+    parser.add_argument('--runs', type=int, help=argparse.SUPPRESS)
     parser.add_argument('--parameterization', help=argparse.SUPPRESS)
     parser.add_argument('--locked', action='store_true', help=argparse.SUPPRESS)
     parser.add_argument('--seconds', type=float, help=argparse.SUPPRESS)
@@ -259,6 +286,8 @@ def main() -> int:
         return serve_floor(args.floor, args.parameterization, args.locked)
     if args.hammer:
         return hammer(args.hammer, args.seconds)
+    if args.listen:
+        return listen(args.listen, args.runs, args.seconds)
     rclpy.init()
     try:
         print(f'load average {os.getloadavg()[0]:.2f}; rmw '
