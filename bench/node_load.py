@@ -18,7 +18,7 @@ The node under load, out of process, against the rclpy floor; the realtime strea
 
 No assertions on times: it prints figures.  DDS stays on loopback (bench/ros_bench.py).
 
-    python3 bench/node_load.py [--calls 300] [--streams 3] [--signal-tries 20]
+    python3 bench/node_load.py [--calls 300] [--streams 3] [--signal-tries 20] [--profile]
 """
 
 import argparse
@@ -43,7 +43,9 @@ import numpy as np
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
-from so3_interp.node import (distance_message, fill_poses, LATCHED, report_message, spin)
+from rclpy.parameter import Parameter
+from so3_interp.node import (distance_message, fill_poses, Interpolator, LATCHED, report_message,
+                             spin)
 from so3_interp.planner import plan, PlanRequest
 from std_msgs.msg import Float64MultiArray, Header
 
@@ -237,6 +239,36 @@ def stream_runs(runs: int, loaded: bool) -> List[List[float]]:
     return result
 
 
+def profile(calls: int) -> None:
+    """Time the node's service callback and its topic publishing in this process, per mode."""
+    print(f'\nIn-process profile of the node, N = {SAMPLES}, {calls} calls, median ms\n')
+    print('| mode | service callback | plan() alone | publishing after the response |')
+    print('|---|---|---|---|')
+    for mode, (parameterization, locked) in MODES.items():
+        node = Interpolator(namespace=f'/bench_profile_{os.getpid()}', parameter_overrides=[
+            Parameter('parameterization', value=parameterization),
+            Parameter('samples', value=SAMPLES), Parameter('stream', value='off')])
+        times: Dict[str, List[float]] = {'callback': [], 'plan': [], 'publish': []}
+        try:
+            for request in pairs(calls, locked):
+                o0, o1 = request.start.pose.orientation, request.goal.pose.orientation
+                start = time.perf_counter()
+                plan(PlanRequest(start=(o0.x, o0.y, o0.z, o0.w), goal=(o1.x, o1.y, o1.z, o1.w),
+                                 parameterization=parameterization, samples=SAMPLES))
+                middle = time.perf_counter()
+                node._interpolate(request, GetPlan.Response())  # noqa: SLF001 - profiled
+                called = time.perf_counter()
+                node._publish_topics()  # noqa: SLF001 - what the guard condition runs
+                times['plan'].append(middle - start)
+                times['callback'].append(called - middle)
+                times['publish'].append(time.perf_counter() - called)
+        finally:
+            node.destroy_node()
+        medians = {k: statistics.median(v) * 1e3 for k, v in times.items()}
+        print(f'| {mode} | {medians["callback"]:.3f} | {medians["plan"]:.3f} | '
+              f'{medians["publish"]:.3f} |', flush=True)
+
+
 def signal_exits(tries: int) -> None:
     """Start, call and signal fresh nodes; print the exit figures per signal."""
     for signum in (signal.SIGINT, signal.SIGTERM):
@@ -274,6 +306,8 @@ def main() -> int:
     parser.add_argument('--streams', type=int, default=3, help='stream runs, alone and loaded')
     parser.add_argument('--signal-tries', type=int, default=20, help='nodes per signal')
     parser.add_argument('--modes', nargs='+', choices=list(MODES), default=list(MODES))
+    parser.add_argument('--profile', action='store_true',
+                        help="also time the node's callback in this process")
     parser.add_argument('--floor', metavar='NAMESPACE', help=argparse.SUPPRESS)
     parser.add_argument('--hammer', metavar='NAMESPACE', help=argparse.SUPPRESS)
     parser.add_argument('--listen', metavar='NAMESPACE', help=argparse.SUPPRESS)
@@ -305,6 +339,8 @@ def main() -> int:
                   f'({percentile(node, 90) * 1e3:.3f}) | {ratio:.2f} | <= {TARGETS[mode]} | '
                   f'{"met" if ratio <= TARGETS[mode] else "**not met**"} | '
                   f'{times["node_rss_kb"][0] / 1024:.0f} |', flush=True)
+        if args.profile:
+            profile(args.calls)
         if args.streams:
             period = 1.0 / (SAMPLES - 1)
             print(f'\n2. Realtime stream, N = {SAMPLES}, duration 1 s, {args.streams} runs; '
