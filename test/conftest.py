@@ -4,6 +4,7 @@ import os
 from pathlib import Path
 
 from hypothesis import HealthCheck, Phase, settings
+import pytest
 from so3_interp.ros_env import local_ros_environment
 
 # Before any test module loads rclpy, and inherited by the nodes the tests start: DDS on
@@ -34,3 +35,14 @@ settings.register_profile(
     derandomize=False,
 )
 settings.load_profile(os.environ.get('HYPOTHESIS_PROFILE', 'so3_interp'))
+
+
+@pytest.fixture
+def context():
+    """Give the test an rclpy Context of its own (node tests only: rclpy loads here)."""
+    from rclpy.context import Context
+    import rclpy
+    ctx = Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    ctx.try_shutdown()

@@ -145,14 +145,6 @@ class Harness:
 
 
 @pytest.fixture
-def context():
-    ctx = Context()
-    rclpy.init(context=ctx)
-    yield ctx
-    ctx.try_shutdown()
-
-
-@pytest.fixture
 def ros(context, request):
     namespace = f'/test_{os.getpid()}_{request.node.name.replace("[", "_").strip("]")}'
     harness = Harness(context, ''.join(c if c.isalnum() or c in '/_' else '_'

@@ -25,7 +25,6 @@ rclpy = pytest.importorskip(
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402, I100
 from geometry_msgs.msg import PoseArray, QuaternionStamped  # noqa: E402
 from nav_msgs.srv import GetPlan  # noqa: E402
-from rclpy.context import Context  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from std_msgs.msg import Float64MultiArray  # noqa: E402
 from test_node import (Harness, LATCHED, quaternion, report_values, request,  # noqa: E402
@@ -79,14 +78,6 @@ class Client(Harness):
 def namespace_of(test) -> str:
     name = f'/proc_{os.getpid()}_{test.node.name}'
     return ''.join(c if c.isalnum() or c in '/_' else '_' for c in name)
-
-
-@pytest.fixture
-def context():
-    ctx = Context()
-    rclpy.init(context=ctx)
-    yield ctx
-    ctx.try_shutdown()
 
 
 @pytest.fixture
