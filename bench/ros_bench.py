@@ -85,7 +85,8 @@ class Client:
         self.executor.add_node(self.node)
 
     def wait(self, done: Callable[[], bool], timeout: float) -> bool:
-        """Spin until ``done()`` or ``timeout`` seconds; return ``done()``.
+        """
+        Spin until ``done()`` or ``timeout`` seconds; return ``done()``.
 
         Not spin_until_future_complete: in Jazzy it adds a done callback to the future on
         every spin, and those pile up as tasks for the later calls.
