@@ -19,6 +19,7 @@ The node under load, out of process, against the rclpy floor; the realtime strea
 No assertions on times: it prints figures.  DDS stays on loopback (bench/ros_bench.py).
 
     python3 bench/node_load.py [--calls 300] [--streams 3] [--signal-tries 20] [--profile]
+                               [--floor-publishes-inside]
 """
 
 import argparse
@@ -65,8 +66,13 @@ def pairs(count: int, locked: bool, seed: int = 7) -> List[GetPlan.Request]:
     return [quaternion_request(IDENTITY if locked else a, b) for a, b in q.tolist()]
 
 
-def serve_floor(namespace: str, parameterization: str, locked: bool) -> int:
-    """Child: the floor server, whose messages are those of one real plan of the mode."""
+def serve_floor(namespace: str, parameterization: str, locked: bool, inside: bool) -> int:
+    """
+    Child: the floor server, whose messages are those of one real plan of the mode.
+
+    It publishes after the response, as the node does, or with ``inside`` in its service
+    callback, before the response: the plain way, which delays the response.
+    """
     rclpy.init()
     node = Node('floor', namespace=namespace)
     request = pairs(1, locked)[0]
@@ -87,10 +93,13 @@ def serve_floor(namespace: str, parameterization: str, locked: bool) -> int:
         for publisher, message in zip(publishers, messages):
             publisher.publish(message)
 
-    guard = node.create_guard_condition(publish)  # after the response, as the node does
+    guard = node.create_guard_condition(publish)
 
     def answer(_request: GetPlan.Request, _response: GetPlan.Response) -> GetPlan.Response:
-        guard.trigger()
+        if inside:
+            publish()
+        else:
+            guard.trigger()
         return response
 
     node.create_service(GetPlan, '~/interpolate', answer)
@@ -133,7 +142,7 @@ def percentile(values: List[float], q: float) -> float:
     return float(np.percentile(values, q))
 
 
-def round_trips(mode: str, calls: int, warmup: int) -> Dict[str, List[float]]:
+def round_trips(mode: str, calls: int, warmup: int, inside: bool) -> Dict[str, List[float]]:
     """Time both servers of one mode; check every answer and every topic message arrived."""
     parameterization, locked = MODES[mode]
     namespace = f'/bench_load_{os.getpid()}'
@@ -141,7 +150,8 @@ def round_trips(mode: str, calls: int, warmup: int) -> Dict[str, List[float]]:
                            f'samples:={SAMPLES}', 'stream:=off'),
                 subprocess.Popen([sys.executable, __file__, '--floor', namespace,
                                   '--parameterization', parameterization]
-                                 + (['--locked'] if locked else []))]
+                                 + (['--locked'] if locked else [])
+                                 + (['--floor-publishes-inside'] if inside else []))]
     client = Client('bench_client')
     try:
         servers = {'node': 'so3_interp', 'floor': 'floor'}
@@ -306,6 +316,8 @@ def main() -> int:
     parser.add_argument('--streams', type=int, default=3, help='stream runs, alone and loaded')
     parser.add_argument('--signal-tries', type=int, default=20, help='nodes per signal')
     parser.add_argument('--modes', nargs='+', choices=list(MODES), default=list(MODES))
+    parser.add_argument('--floor-publishes-inside', action='store_true',
+                        help='the floor publishes in its callback, before the response')
     parser.add_argument('--profile', action='store_true',
                         help="also time the node's callback in this process")
     parser.add_argument('--floor', metavar='NAMESPACE', help=argparse.SUPPRESS)
@@ -317,7 +329,8 @@ def main() -> int:
     parser.add_argument('--seconds', type=float, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.floor:
-        return serve_floor(args.floor, args.parameterization, args.locked)
+        return serve_floor(args.floor, args.parameterization, args.locked,
+                           args.floor_publishes_inside)
     if args.hammer:
         return hammer(args.hammer, args.seconds)
     if args.listen:
@@ -327,11 +340,13 @@ def main() -> int:
         print(f'load average {os.getloadavg()[0]:.2f}; rmw '
               f'{os.environ.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp (default)")}; '
               f'ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}')
-        print(f'\n1. Round trip, N = {SAMPLES}, {args.calls} calls each, p50 (p90) ms\n')
+        when = 'in its callback' if args.floor_publishes_inside else 'after the response'
+        print(f'\n1. Round trip, N = {SAMPLES}, {args.calls} calls each, p50 (p90) ms; the floor '
+              f'publishes {when}\n')
         print('| mode | floor | node | node / floor p50 | target | | node RSS MB |')
         print('|---|---|---|---|---|---|---|')
         for mode in args.modes:
-            times = round_trips(mode, args.calls, args.warmup)
+            times = round_trips(mode, args.calls, args.warmup, args.floor_publishes_inside)
             floor, node = times['floor'], times['node']
             ratio = statistics.median(node) / statistics.median(floor)
             print(f'| {mode} | {statistics.median(floor) * 1e3:.3f} '
