@@ -1,0 +1,128 @@
+"""
+Timing a path: the profile s(tau), tau in [0, T], its duration under rate limits, the rates.
+
+A profile is s(tau) = sigma(tau / T) with sigma(0) = 0, sigma(1) = 1:
+
+- ``linear``: sigma = u, today's uniform motion; its speed jumps at both ends;
+- ``cubic``: 3u^2 - 2u^3, zero velocity at both ends;
+- ``quintic``: 10u^3 - 15u^4 + 6u^5 (minimum jerk), zero velocity and acceleration at both ends;
+- ``trapezoidal``: constant acceleration for the first ACCEL_FRACTION of T, cruise, then the
+  mirror-image deceleration.
+
+With u = tau / T, s' = sigma'(u) / T and s'' = sigma''(u) / T^2, so by the chain rule
+omega(tau) = omega(s) s' and alpha(tau) = alpha(s) s'^2 + omega(s) s'': the peak |omega|
+scales as 1 / T and the peak |alpha| as 1 / T^2, and the shortest T within the limits
+follows in closed form from the peaks at T = 1.
+"""
+
+from dataclasses import dataclass
+import math
+from typing import Callable, Tuple
+
+import numpy as np
+
+from .validation import choice
+
+PROFILES = ('linear', 'cubic', 'quintic', 'trapezoidal')
+#: The trapezoid's acceleration (and deceleration) phase, a fraction of T: thirds, so its
+#: peak sigma' is 1.5, as the cubic's, and its peak sigma'' 4.5, below the cubic's 6.
+ACCEL_FRACTION = 1.0 / 3.0
+#: Points u_i = i / (LIMIT_GRID - 1) on which the peaks are found when a limit is set, in
+#: addition to the samples themselves and both sides of the trapezoid's corners, where its
+#: sigma'' jumps.  A grid's peak of a smooth |f| falls short of the continuous one by about
+#: (h^2 / 8) |f''| / |f|: at h = 5e-4 by at most 3.5e-7 relative for the thesis pair's
+#: candidates (test_timing measures it against a grid 10 times finer).
+LIMIT_GRID = 2001
+#: The longest duration accepted (s): one day, a guard against a mistyped unit.
+MAX_DURATION = 86400.0
+
+Rates = Callable[[np.ndarray], Tuple[np.ndarray, np.ndarray]]
+
+
+@dataclass(frozen=True)
+class Timed:
+    """A path in time at tau_i = t_i T: parameters, their rates and the angular rates."""
+
+    tau: np.ndarray  # (N,) s
+    s: np.ndarray  # (N,) the path's parameter at tau_i
+    speed: np.ndarray  # (N,) ds / dtau, 1/s
+    acceleration: np.ndarray  # (N,) d^2 s / dtau^2, 1/s^2
+    angular_velocity: np.ndarray  # (N, 3) rad/s, fixed frame
+    angular_acceleration: np.ndarray  # (N, 3) rad/s^2, fixed frame
+    duration: float  # T, s
+    peak_angular_velocity: float  # rad/s
+    peak_angular_acceleration: float  # rad/s^2, inside (0, T) for linear
+
+
+def profile(name: str, u: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Return sigma, sigma', sigma'' of profile ``name`` at normalized times u in [0, 1]."""
+    choice(name, 'timing', PROFILES)
+    u = np.asarray(u, dtype=np.float64)
+    if name == 'linear':
+        return u, np.ones_like(u), np.zeros_like(u)
+    if name == 'cubic':
+        return u * u * (3 - 2 * u), 6 * u * (1 - u), 6 - 12 * u
+    if name == 'quintic':
+        return (u**3 * (10 + u * (-15 + 6 * u)), 30 * u * u * (1 - u) ** 2,
+                60 * u * (1 - u) * (1 - 2 * u))
+    f = ACCEL_FRACTION
+    top = 1 / (1 - f)  # the cruise speed: the area under sigma' is 1
+    rise = top / f
+    late = 1 - u
+    sigma = np.where(u < f, 0.5 * rise * u * u,
+                     np.where(late < f, 1 - 0.5 * rise * late * late, top * (u - 0.5 * f)))
+    speed = np.where(u < f, rise * u, np.where(late < f, rise * late, top))
+    acceleration = np.where(u < f, rise, np.where(late < f, -rise, 0.0))
+    return sigma, speed, acceleration
+
+
+def _corners() -> np.ndarray:
+    """Return the trapezoid's corners and their neighbours inside the acceleration phases."""
+    f = ACCEL_FRACTION
+    return np.array([np.nextafter(f, 0.0), f, 1 - f, np.nextafter(1 - f, 1.0)])
+
+
+def shortest_duration(peak_velocity: float, peak_acceleration: float, duration: float,
+                      max_velocity: float, max_acceleration: float) -> float:
+    """
+    Return the shortest T >= ``duration`` within the limits (0: none), from peaks at T = 1.
+
+    Peak |omega| is ``peak_velocity`` / T and peak |alpha| ``peak_acceleration`` / T^2.
+    """
+    least = [duration]
+    if max_velocity > 0:
+        least.append(peak_velocity / max_velocity)
+    if max_acceleration > 0:
+        least.append(math.sqrt(peak_acceleration / max_acceleration))
+    return max(least)
+
+
+def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
+              max_velocity: float = 0.0, max_acceleration: float = 0.0) -> Timed:
+    """
+    Time a path whose rates in s are ``rates(s)`` under profile ``name``, sampled at t_i T.
+
+    ``t`` are the normalized sample times (N,) in [0, 1]; T is ``duration``, or longer where
+    a limit (rad/s, rad/s^2; 0: none) needs it.  An acceleration limit with ``linear`` is a
+    ValueError: its speed steps at both ends, which no duration bounds.
+    """
+    choice(name, 'timing', PROFILES)
+    if name == 'linear' and max_acceleration > 0:
+        raise ValueError(f'max_angular_acceleration {max_acceleration!r} needs a timing that'
+                         ' starts and stops at rest (cubic, quintic or trapezoidal): linear'
+                         ' steps its velocity at both ends')
+    limited = max_velocity > 0 or max_acceleration > 0
+    u = np.concatenate([t, _corners(), np.linspace(0.0, 1.0, LIMIT_GRID)]) if limited else t
+    s, speed, acceleration = profile(name, u)
+    omega, alpha = rates(s)
+    # The rates at T = 1; the chain rule, then T scales them.
+    alpha = alpha * (speed * speed)[:, None] + omega * acceleration[:, None]
+    omega = omega * speed[:, None]
+    peak_velocity = float(np.max(np.linalg.norm(omega, axis=-1)))
+    peak_acceleration = float(np.max(np.linalg.norm(alpha, axis=-1)))
+    total = shortest_duration(peak_velocity, peak_acceleration, duration, max_velocity,
+                              max_acceleration)
+    n = t.size
+    return Timed(t * total, s[:n], speed[:n] / total, acceleration[:n] / total**2,
+                 omega[:n] / total, alpha[:n] / total**2, total, peak_velocity / total,
+                 peak_acceleration / total**2)
