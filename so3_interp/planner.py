@@ -2,11 +2,13 @@
 ROS-free planning: a plain request in, the sampled plan and its report out as plain data.
 
 This holds everything the node does apart from ROS plumbing: validation, the choice of the
-candidate, the samples and the report.  :func:`plan` never raises on bad input; it answers
+candidate, the samples, their timing and rates (:mod:`so3_interp.timing`,
+:mod:`so3_interp.rates`) and the report.  :func:`plan` never raises on bad input; it answers
 with ``level == "ERROR"``, empty samples and the reason.
 """
 
 from dataclasses import dataclass, field
+from functools import partial
 import math
 from typing import Optional, Sequence, Tuple
 
@@ -18,6 +20,8 @@ from .lines import COMBINATIONS, TRANSITIONS
 from .metrics import distance, NORMS
 from .quaternions import (canonical_quaternion, matrix_from_quaternion, normalize_quaternion,
                           quaternion_from_rotation, same_hemisphere, UNIT_TOL)
+from .rates import candidate_path, candidate_rates
+from .timing import MAX_DURATION, PROFILES, time_path, Timed
 from .validation import choice, describe, exact, integer
 
 
@@ -35,14 +39,21 @@ class PlanRequest:
     tolerance: float = 0.0  # largest geodesic-angle deviation allowed (rad); 0: no limit
     start_position: Sequence[float] = (0.0, 0.0, 0.0)
     goal_position: Sequence[float] = (0.0, 0.0, 0.0)
+    timing: str = 'linear'  # the profile s(tau), see so3_interp.timing
+    duration: float = 1.0  # T (s), unless a limit needs longer
+    max_angular_velocity: float = 0.0  # rad/s; 0: no limit
+    max_angular_acceleration: float = 0.0  # rad/s^2; 0: no limit
 
 
 @dataclass(frozen=True)
 class Plan:
     """
-    The answer: samples at t_i (empty when refused) and a report of key/value strings.
+    The answer: samples at tau_i = t_i T (empty when refused) and a report of key/value strings.
 
     ``level`` is ``"OK"``, ``"WARN"`` (served, with warnings) or ``"ERROR"`` (refused).
+    The samples are at the path parameters s(tau_i) of the timing (s = t for ``linear``);
+    ``distances`` are the thesis's d(t_i), on the grid t_i whatever the timing.  Rates are
+    in the fixed frame (dR/dtau = [omega]x R), rad/s and rad/s^2.
     """
 
     level: str
@@ -54,6 +65,12 @@ class Plan:
     distances: np.ndarray = field(default_factory=lambda: np.zeros(0))
     report: Tuple[Tuple[str, str], ...] = ()
     comparison: Optional[Comparison] = None
+    tau: np.ndarray = field(default_factory=lambda: np.zeros(0))  # s
+    angular_velocity: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    angular_acceleration: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    linear_velocity: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # m/s
+    linear_acceleration: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    duration: float = 0.0  # T, s
 
     @property
     def ok(self) -> bool:
@@ -85,9 +102,13 @@ def _plan(request: PlanRequest) -> Plan:
     choice(request.transition, 'transition', TRANSITIONS + ('best',))
     samples = integer(request.samples, 'samples', 2, MAX_SAMPLES)
     choice(request.norm, 'norm', NORMS)
-    tolerance = float(exact(request.tolerance, 'tolerance', ()))
-    if tolerance < 0:
-        raise ValueError(f'tolerance must be >= 0 (0: no limit), got {tolerance!r}')
+    tolerance = _limit(request.tolerance, 'tolerance')
+    choice(request.timing, 'timing', PROFILES)
+    duration = float(exact(request.duration, 'duration', ()))
+    if not 0 < duration <= MAX_DURATION:
+        raise ValueError(f'duration must be seconds in (0, {MAX_DURATION:g}], got {duration!r}')
+    max_velocity = _limit(request.max_angular_velocity, 'max_angular_velocity')
+    max_acceleration = _limit(request.max_angular_acceleration, 'max_angular_acceleration')
     warnings = []
     quats = []
     for name, raw in (('start', request.start), ('goal', request.goal)):
@@ -107,33 +128,54 @@ def _plan(request: PlanRequest) -> Plan:
     candidate = comparison.select(request.transition, request.combination)
     if request.parameterization == 'geodesic':
         # Its distances are 0 in every norm, so they are its angle deviations too.
-        angles, deviations = None, candidate.distances
-        quaternions = geodesic_quaternions(quats[0], comparison.rotation_vector, comparison.t)
+        angles, matrices, deviations = None, None, candidate.distances
     else:
         angles, matrices = comparison.path(candidate)
         deviations = (candidate.distances if request.norm == 'angle'
                       else distance(matrices, comparison.reference(), 'angle'))
-        quaternions = canonical_quaternion(quaternion_from_rotation(matrices))
-        # Start at the caller's own sign of the start quaternion, then keep neighbours
-        # aligned; slerp's samples already are.
-        if np.dot(quaternions[0], quats[0]) < 0:
-            quaternions[0] = -quaternions[0]
-        quaternions = same_hemisphere(quaternions)
     deviation = float(np.max(deviations))
     if tolerance > 0 and deviation > tolerance:
         raise ValueError(f'path deviates {deviation:.6g} rad from the geodesic, more than'
                          f' tolerance {tolerance!r}')
+    timed = time_path(partial(candidate_rates, comparison, candidate), request.timing,
+                      comparison.t, duration, max_velocity, max_acceleration)
+    if matrices is not None and request.timing != 'linear':
+        # The same path, sampled at s(tau_i) instead of on the thesis's grid t_i.
+        angles, matrices = candidate_path(comparison, candidate, timed.s)
+    quaternions = _quaternions(quats[0], comparison, matrices, timed.s)
     t = comparison.t
-    along = positions[0] + t[:, None] * (positions[1] - positions[0])
-    report = _report(request, comparison, candidate, deviation, warnings)
+    delta = positions[1] - positions[0]
+    along = positions[0] + timed.s[:, None] * delta
+    report = _report(request, comparison, candidate, deviation, timed, warnings)
     level = 'WARN' if warnings else 'OK'
     message = '; '.join(warnings) or f'{samples} samples, total {candidate.total:.6g}'
     return Plan(level, message, t, quaternions, along, angles, candidate.distances,
-                report, comparison)
+                report, comparison, timed.tau, timed.angular_velocity,
+                timed.angular_acceleration, timed.speed[:, None] * delta,
+                timed.acceleration[:, None] * delta, timed.duration)
+
+
+def _limit(value: float, name: str) -> float:
+    """Return a limit as a float: a number >= 0, where 0 means none."""
+    limit = float(exact(value, name, ()))
+    if limit < 0:
+        raise ValueError(f'{name} must be >= 0 (0: no limit), got {limit!r}')
+    return limit
+
+
+def _quaternions(start: np.ndarray, comparison: Comparison, matrices: Optional[np.ndarray],
+                 s: np.ndarray) -> np.ndarray:
+    """Quaternions (N, 4) of the samples, from the caller's start sign on without jumps."""
+    if matrices is None:  # the geodesic: slerp's samples follow the start already
+        return geodesic_quaternions(start, comparison.rotation_vector, s)
+    quaternions = canonical_quaternion(quaternion_from_rotation(matrices))
+    if np.dot(quaternions[0], start) < 0:
+        quaternions[0] = -quaternions[0]
+    return same_hemisphere(quaternions)
 
 
 def _report(request: PlanRequest, comparison: Comparison, candidate, deviation: float,
-            warnings: list) -> Tuple[Tuple[str, str], ...]:
+            timed: Timed, warnings: list) -> Tuple[Tuple[str, str], ...]:
     """Key/value rows; with a "best" choice, the whole 32-candidate table too."""
     euler = comparison.start_sets is not None  # an Euler sequence, with its 32 candidates
     rows = [
@@ -151,6 +193,10 @@ def _report(request: PlanRequest, comparison: Comparison, candidate, deviation: 
         ('start_singular', str(bool(euler and comparison.start_lock.singular)).lower()),
         ('goal_singular', str(bool(euler and comparison.goal_lock.singular)).lower()),
         ('antipodal', str(comparison.antipodal).lower()),
+        ('timing', request.timing),
+        ('duration', _number(timed.duration)),
+        ('peak_angular_velocity', _number(timed.peak_angular_velocity)),
+        ('peak_angular_acceleration', _number(timed.peak_angular_acceleration)),
     ]
     if euler and 'best' in (request.combination, request.transition):
         rows += [(f'table.{c.transition}.{c.combination}', _number(c.total))

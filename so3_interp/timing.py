@@ -118,11 +118,12 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
     # The rates at T = 1; the chain rule, then T scales them.
     alpha = alpha * (speed * speed)[:, None] + omega * acceleration[:, None]
     omega = omega * speed[:, None]
-    peak_velocity = float(np.max(np.linalg.norm(omega, axis=-1)))
-    peak_acceleration = float(np.max(np.linalg.norm(alpha, axis=-1)))
-    total = shortest_duration(peak_velocity, peak_acceleration, duration, max_velocity,
-                              max_acceleration)
+    total = shortest_duration(float(np.max(np.linalg.norm(omega, axis=-1))),
+                              float(np.max(np.linalg.norm(alpha, axis=-1))), duration,
+                              max_velocity, max_acceleration)
+    omega = omega / total
+    alpha = alpha / total**2
     n = t.size
     return Timed(t * total, s[:n], speed[:n] / total, acceleration[:n] / total**2,
-                 omega[:n] / total, alpha[:n] / total**2, total, peak_velocity / total,
-                 peak_acceleration / total**2)
+                 omega[:n], alpha[:n], total, float(np.max(np.linalg.norm(omega, axis=-1))),
+                 float(np.max(np.linalg.norm(alpha, axis=-1))))

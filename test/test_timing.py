@@ -111,9 +111,9 @@ def test_limits_hold_on_the_samples_and_the_duration_is_the_shortest(
     w = np.linalg.norm(timed.angular_velocity, axis=-1)
     a = np.linalg.norm(timed.angular_acceleration, axis=-1)
     assert timed.duration >= duration
-    assert np.max(w) <= timed.peak_angular_velocity * (1 + 1e-12) <= velocity * (1 + 1e-12)
+    assert np.max(w) <= timed.peak_angular_velocity <= velocity * (1 + 1e-12)
     if acceleration:
-        assert np.max(a) <= timed.peak_angular_acceleration * (1 + 1e-12)
+        assert np.max(a) <= timed.peak_angular_acceleration
         assert timed.peak_angular_acceleration <= acceleration * (1 + 1e-12)
     # Shortest: at T > duration one of the limits is met with equality.
     if timed.duration > duration:
