@@ -7,7 +7,12 @@
     combination: best           # SSS ... LLL, best (Euler sequences only)
     transition: best            # 1A1B, 1A2B, 2A1B, 2A2B, best (Euler sequences only)
     samples: 100                # N, both ends included: 2 ... 100000
-    duration: 1.0               # seconds from the first to the last sample, > 0
+    duration: 1.0               # seconds from the first to the last sample, > 0 (the least,
+                                #   when a rate limit below needs longer)
+    timing: linear              # linear, cubic, quintic (minimum jerk), trapezoidal
+    max_angular_velocity: 0.0   # rad/s, 0: no limit
+    max_angular_acceleration: 0.0  # rad/s^2, 0: no limit (not with timing linear)
     norm: '1'                   # 1, 2, inf, fro, angle (a string: quote 1 and 2)
-    stream: realtime            # ~/orientation: realtime, burst, off
+    stream: realtime            # ~/orientation, ~/angular_velocity: realtime, burst, off
     frame_id: map               # used when a request's header has none
+    joint_name: orientation     # the one joint of ~/trajectory

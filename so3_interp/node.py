@@ -1,9 +1,10 @@
 """
 The so3_interp ROS 2 node: parameters, the ~/interpolate service, topics and the stream.
 
-Only an adapter: the planner (:mod:`so3_interp.planner`) does validation, the choice and the
-samples; :mod:`so3_interp.node_params` and :mod:`so3_interp.node_plan` hold the parameter
-rules, frames, stamps and the stream schedule.  The service callback answers first; the
+Only an adapter: the planner (:mod:`so3_interp.planner`) does validation, the choice, the
+samples, their timing and rates; :mod:`so3_interp.node_params` and
+:mod:`so3_interp.node_plan` hold the parameter rules, frames, stamps and the stream
+schedule.  The service callback answers first; the
 topics are published right after, from a guard condition, so they never delay the response.
 """
 
@@ -12,8 +13,10 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Any, Deque, List, Optional, Tuple
 
+from builtin_interfaces.msg import Duration
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PoseArray, PoseStamped, QuaternionStamped
+from geometry_msgs.msg import (PoseArray, PoseStamped, QuaternionStamped, Transform, Twist,
+                               Vector3, Vector3Stamped)
 from nav_msgs.srv import GetPlan
 import numpy as np
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
@@ -26,6 +29,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray, Header, MultiArrayDimension
+from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 from .node_params import canonical, constraints, PARAMETERS, ParameterSpec, validate
 from .node_plan import NS_PER_S, refusal, resolve_frame, Schedule, stamps, start_time
@@ -33,10 +37,12 @@ from .planner import Plan, plan, PlanRequest
 
 LEVELS = {'OK': DiagnosticStatus.OK, 'WARN': DiagnosticStatus.WARN,
           'ERROR': DiagnosticStatus.ERROR}
-#: ~/path and ~/report: a late subscriber (RViz, ros2 topic echo) still gets the last one.
+#: ~/path, ~/trajectory and ~/report: a late subscriber (RViz, ros2 topic echo) still gets
+#: the last one.
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-#: ~/orientation keeps this many messages, enough for a burst of 1000 samples.
+#: ~/orientation and ~/angular_velocity keep this many messages, enough for a burst of 1000
+#: samples.
 STREAM_DEPTH = 1000
 #: The longest wait of the executor in :func:`spin` (s).
 SPIN_TIMEOUT = 0.25
@@ -49,7 +55,7 @@ class Answer:
     plan: Plan
     header: Header
     stream: str
-    duration: float
+    joint_name: str
 
 
 def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
@@ -97,6 +103,42 @@ def quaternion_message(pose: PoseStamped) -> QuaternionStamped:
     return message
 
 
+def angular_velocity_message(pose: PoseStamped, omega: List[float]) -> Vector3Stamped:
+    """Make the ~/angular_velocity message of one sample: omega (rad/s), the pose's stamp."""
+    x, y, z = omega
+    return Vector3Stamped(header=pose.header, vector=Vector3(x=x, y=y, z=z))
+
+
+def _vector(values: List[float]) -> Vector3:
+    x, y, z = values
+    return Vector3(x=x, y=y, z=z)
+
+
+def trajectory_message(result: Plan, header: Header, joint: str) -> MultiDOFJointTrajectory:
+    """
+    Make the ~/trajectory message: one joint, N points with pose, twist, accelerations, time.
+
+    The transform is the position line and the orientation; the twists are the position
+    line's velocity and the angular velocity, both in the plan's frame, and their rates.
+    """
+    secs, nanosecs = stamps(0, result.t, result.duration)
+    points = []
+    for (x, y, z, w), p, v, a, omega, alpha, sec, nanosec in zip(
+            result.quaternions.tolist(), result.positions.tolist(),
+            result.linear_velocity.tolist(), result.linear_acceleration.tolist(),
+            result.angular_velocity.tolist(), result.angular_acceleration.tolist(),
+            secs, nanosecs):
+        transform = Transform(translation=_vector(p))
+        rotation = transform.rotation
+        rotation.x, rotation.y, rotation.z, rotation.w = x, y, z, w
+        points.append(MultiDOFJointTrajectoryPoint(
+            transforms=[transform],
+            velocities=[Twist(linear=_vector(v), angular=_vector(omega))],
+            accelerations=[Twist(linear=_vector(a), angular=_vector(alpha))],
+            time_from_start=Duration(sec=sec, nanosec=nanosec)))
+    return MultiDOFJointTrajectory(header=header, joint_names=[joint], points=points)
+
+
 def report_message(name: str, result: Plan, header: Header) -> DiagnosticArray:
     """Make the ~/report message: one status, the plan's level, message and report rows."""
     status = DiagnosticStatus(
@@ -122,6 +164,7 @@ class Interpolator(Node):
         # The current plan's samples: the response, ~/path and the stream read them, and the
         # next served plan refills them, after it has stopped the stream.
         self._poses: List[PoseStamped] = []
+        self._rates: List[Vector3Stamped] = []  # omega of each pose, for the stream
         self._fresh: Optional[Answer] = None
         self._reports: Deque[Tuple[Plan, Header]] = deque()
         self._stream_timer = None
@@ -136,7 +179,11 @@ class Interpolator(Node):
                 self.set_parameters([Parameter(spec.name, value=value)])
         self._orientation = self.create_publisher(QuaternionStamped, '~/orientation',
                                                   STREAM_DEPTH)
+        self._angular_velocity = self.create_publisher(Vector3Stamped, '~/angular_velocity',
+                                                       STREAM_DEPTH)
         self._path = self.create_publisher(PoseArray, '~/path', LATCHED)
+        self._trajectory = self.create_publisher(MultiDOFJointTrajectory, '~/trajectory',
+                                                 LATCHED)
         self._distance = self.create_publisher(Float64MultiArray, '~/distance', 10)
         self._report = self.create_publisher(DiagnosticArray, '~/report', LATCHED)
         # Triggered by the service callback: the executor runs it after sending the response.
@@ -189,16 +236,20 @@ class Interpolator(Node):
                 parameterization=values['parameterization'],
                 combination=values['combination'], transition=values['transition'],
                 samples=values['samples'], norm=values['norm'], tolerance=request.tolerance,
-                start_position=(p0.x, p0.y, p0.z), goal_position=(p1.x, p1.y, p1.z)))
+                start_position=(p0.x, p0.y, p0.z), goal_position=(p1.x, p1.y, p1.z),
+                timing=values['timing'], duration=values['duration'],
+                max_angular_velocity=values['max_angular_velocity'],
+                max_angular_acceleration=values['max_angular_acceleration']))
         else:
             result = refusal(reason)
         if result.ok:
             # A new plan preempts the running stream (a refused request leaves it running).
             self._stop_stream()
-            secs, nanosecs = stamps(t0, result.t, values['duration'])
+            # tau_i = t_i T: the timing's samples are uniform in time too.
+            secs, nanosecs = stamps(t0, result.t, result.duration)
             response.plan.poses = fill_poses(self._poses, result, header.frame_id, secs,
                                              nanosecs)
-            self._fresh = Answer(result, header, values['stream'], values['duration'])
+            self._fresh = Answer(result, header, values['stream'], values['joint_name'])
         if result.level == 'ERROR':
             self.get_logger().error(f'interpolate refused: {result.message}')
         elif result.level == 'WARN':
@@ -216,11 +267,17 @@ class Interpolator(Node):
         self._path.publish(PoseArray(header=answer.header,
                                      poses=[message.pose for message in self._poses]))
         self._distance.publish(distance_message(answer.plan.distances))
+        self._trajectory.publish(trajectory_message(answer.plan, answer.header,
+                                                    answer.joint_name))
+        if answer.stream == 'off':
+            return
+        self._rates = [angular_velocity_message(pose, omega) for pose, omega in
+                       zip(self._poses, answer.plan.angular_velocity.tolist())]
         if answer.stream == 'burst':
-            for message in self._poses:
-                self._orientation.publish(quaternion_message(message))
-        elif answer.stream == 'realtime':
-            schedule = Schedule(answer.plan.t, answer.duration)
+            for index in range(len(self._poses)):
+                self._publish_sample(index)
+        else:
+            schedule = Schedule(answer.plan.t, answer.plan.duration)
             self._stream = (schedule, self.get_clock().now().nanoseconds)
             self._stream_timer = self.create_timer(schedule.tick, self._tick)
             self._tick()
@@ -229,9 +286,13 @@ class Interpolator(Node):
         schedule, started = self._stream
         elapsed = (self.get_clock().now().nanoseconds - started) / NS_PER_S
         for index in schedule.due(elapsed):
-            self._orientation.publish(quaternion_message(self._poses[index]))
+            self._publish_sample(index)
         if schedule.done:
             self._stop_stream()
+
+    def _publish_sample(self, index: int) -> None:
+        self._orientation.publish(quaternion_message(self._poses[index]))
+        self._angular_velocity.publish(self._rates[index])
 
     def _stop_stream(self) -> None:
         if self._stream_timer is not None:

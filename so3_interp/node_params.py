@@ -13,12 +13,13 @@ from typing import Any, Optional, Tuple, Union
 from .compare import MAX_SAMPLES, PARAMETERIZATIONS
 from .lines import COMBINATIONS, TRANSITIONS
 from .metrics import NORMS
+from .timing import MAX_DURATION, PROFILES
 
 #: How the node publishes ``~/orientation``: one message every duration / (N - 1), all at
 #: once, or not at all.
 STREAMS = ('realtime', 'burst', 'off')
-#: The longest ``duration`` (s) accepted: one day, a guard against a mistyped unit.
-MAX_DURATION = 86400.0
+#: The largest rate limit accepted (rad/s, rad/s^2), a guard against a mistyped unit.
+MAX_RATE = 1e6
 
 
 @dataclass(frozen=True)
@@ -60,7 +61,8 @@ PARAMETERS = (
         'samples', 100, 'Number of samples N of the path, both boundaries included.',
         low=2, high=MAX_SAMPLES, constraints=f'an integer in [2, {MAX_SAMPLES}]'),
     ParameterSpec(
-        'duration', 1.0, 'Seconds from the first to the last sample (stamps and stream).',
+        'duration', 1.0, 'Seconds from the first to the last sample (stamps and stream);'
+        ' with a rate limit, the least: the plan lasts longer where the limit needs it.',
         low=0.0, high=MAX_DURATION, low_open=True,
         constraints=f'seconds in (0, {MAX_DURATION:g}]'),
     ParameterSpec(
@@ -69,11 +71,28 @@ PARAMETERS = (
         choices=NORMS, dynamic_typing=True),
     ParameterSpec(
         'stream', 'realtime',
-        'The ~/orientation stream: one message every duration/(N-1), all at once, or none.',
+        'The ~/orientation and ~/angular_velocity stream: one message every duration/(N-1),'
+        ' all at once, or none.',
         choices=STREAMS, dynamic_typing=True),
     ParameterSpec(
         'frame_id', 'map', 'Frame of the answer when the request header has none.',
         constraints='a tf2 frame id: not empty, no whitespace, no leading /'),
+    ParameterSpec(
+        'timing', 'linear', 'The motion along the path in time: linear (uniform speed), cubic'
+        ' (at rest at both ends), quintic (minimum jerk), trapezoidal (accelerate, cruise,'
+        ' decelerate, a third of the duration each).',
+        choices=PROFILES),
+    ParameterSpec(
+        'max_angular_velocity', 0.0, 'Largest |angular velocity| (rad/s) of the timed path;'
+        ' 0: no limit.', low=0.0, high=MAX_RATE,
+        constraints=f'rad/s in [0, {MAX_RATE:g}], 0: no limit'),
+    ParameterSpec(
+        'max_angular_acceleration', 0.0, 'Largest |angular acceleration| (rad/s^2) of the'
+        ' timed path; 0: no limit. Needs a timing other than linear.', low=0.0, high=MAX_RATE,
+        constraints=f'rad/s^2 in [0, {MAX_RATE:g}], 0: no limit'),
+    ParameterSpec(
+        'joint_name', 'orientation', 'Name of the one joint of ~/trajectory.',
+        constraints='not empty, no whitespace'),
 )
 
 _SPECS = {spec.name: spec for spec in PARAMETERS}
@@ -121,7 +140,8 @@ def validate(name: str, value: Any) -> Optional[str]:
         above = value > spec.low if spec.low_open else value >= spec.low
         if not (math.isfinite(value) and above and value <= spec.high):
             return f'{name} must be {spec.constraints}; got {value!r}'
-    if name == 'frame_id' and (not value or value.startswith('/') or
-                               any(c.isspace() for c in value)):
-        return f'frame_id must be {spec.constraints}; got {value!r}'
+    if name in ('frame_id', 'joint_name') and (
+            not value or any(c.isspace() for c in value)
+            or (name == 'frame_id' and value.startswith('/'))):
+        return f'{name} must be {spec.constraints}; got {value!r}'
     return None

@@ -18,7 +18,8 @@ SPECS = {spec.name: spec for spec in PARAMETERS}
 
 def test_the_issue_lists_every_parameter():
     assert list(SPECS) == ['parameterization', 'combination', 'transition', 'samples',
-                           'duration', 'norm', 'stream', 'frame_id']
+                           'duration', 'norm', 'stream', 'frame_id', 'timing',
+                           'max_angular_velocity', 'max_angular_acceleration', 'joint_name']
 
 
 def test_choices_come_from_the_core():
