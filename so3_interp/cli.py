@@ -9,6 +9,7 @@ Bad arguments give one line on stderr and exit code 2.
 """
 
 import argparse
+import math
 import os
 import sys
 import time
@@ -23,11 +24,17 @@ from .metrics import NORMS
 from .planner import plan, PlanRequest
 from .quaternions import quaternion_from_matrix
 from .sequences import SEQUENCES
+from .timing import ACCEL_FRACTION, PROFILES
 from .validation import integer
 
 PROG = 'so3-interp'
 DEGREES_HELP = ('Euler angles given and all angles printed are in degrees (default: radians);'
                 " distances d and totals D stay in the norm's units")
+PATH_DEGREES_HELP = (DEGREES_HELP + '; rates are then in deg/s and deg/s^2, the limits'
+                     ' --max-angular-velocity and --max-angular-acceleration too')
+TIMING_HELP = ('the motion along the path in time s(tau): linear (uniform, the default), cubic'
+               ' (at rest at both ends), quintic (minimum jerk), trapezoidal (accelerate,'
+               f' cruise, decelerate; {ACCEL_FRACTION:.3g} of the duration each way)')
 NORM_HELP = ("matrix norm of d(t_i) = ||R(t_i) - R_geo(t_i)||: 1 (max column sum, the thesis's"
              ' choice), 2, inf, fro, or angle (geodesic angle, radians); default 1')
 
@@ -68,6 +75,14 @@ def _warn(message: str) -> None:
 
 def _samples(args: argparse.Namespace) -> int:
     return integer(args.samples, '--samples', 2, MAX_SAMPLES)
+
+
+def _limit(args: argparse.Namespace, flag: str) -> float:
+    """Return a rate limit in radians: finite, >= 0 (0: none), in degrees with --degrees."""
+    value = getattr(args, flag[2:].replace('-', '_'))
+    if not math.isfinite(value) or value < 0:
+        raise ValueError(f'{flag} must be a finite number >= 0 (0: no limit), got {value:g}')
+    return math.radians(value) if args.degrees else value
 
 
 def _prepare_plot(args: argparse.Namespace) -> None:
@@ -114,16 +129,27 @@ def run_path(args: argparse.Namespace) -> str:
                 raise ValueError(f'--{flag} {getattr(args, flag)} applies to the Euler'
                                  f' sequences only, not --parameterization'
                                  f' {args.parameterization}')
+    limits = [_limit(args, flag) for flag in ('--max-angular-velocity',
+                                              '--max-angular-acceleration')]
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        raise ValueError(f'--duration must be a finite number of seconds > 0, got'
+                         f' {args.duration:g}')
+    _prepare_plot(args)
     why = (f'say in which sequence with --sequence (one of {", ".join(SEQUENCES)});'
            f' --parameterization {args.parameterization} has none of its own')
     (start, goal), _ = _ends(args, sequence, why)
     result = plan(PlanRequest(
         start=quaternion_from_matrix(start), goal=quaternion_from_matrix(goal),
         parameterization=args.parameterization, combination=args.combination,
-        transition=args.transition, samples=samples, norm=args.norm))
+        transition=args.transition, samples=samples, norm=args.norm, timing=args.timing,
+        duration=args.duration, max_angular_velocity=limits[0],
+        max_angular_acceleration=limits[1]))
     if not result.ok:
         raise ValueError(result.message)
     candidate = result.comparison.select(args.transition, args.combination)
+    if args.plot is not None:
+        figure = plots.path_figure(result, candidate, args.degrees)
+        write_atomic(args.plot, '--plot', lambda stream: plots.write_png(figure, stream))
     if args.format == 'json':
         return cli_format.to_json(cli_format.path_document(result, candidate, args.degrees))
     return cli_format.path_csv(result, args.degrees)
@@ -180,8 +206,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     sub = commands.add_parser(
         'path', allow_abbrev=False, help='the samples of one candidate path',
-        description='Sample one path: t, quaternion x y z w, the angles (Euler sequences) and'
-        ' d(t_i), one row per sample.')
+        description='Sample one path: t, quaternion x y z w, the angles (Euler sequences),'
+        ' d(t_i), then the time tau, the angular velocity omega (fixed frame) and |alpha|,'
+        ' one row per sample.  With a --timing other than linear the samples are uniform in'
+        ' time (tau_i = i T / (N - 1)) and d(t_i) stays on the grid t_i = i / (N - 1).')
     sub.add_argument('--parameterization', required=True, choices=PARAMETERIZATIONS,
                      help='an Euler sequence, geodesic, rotation_vector or quaternion')
     sub.add_argument('--combination', choices=COMBINATIONS + ('best',), default='best',
@@ -192,10 +220,20 @@ def build_parser() -> argparse.ArgumentParser:
                      help='the sequence of Euler-angle boundaries when --parameterization is'
                      ' not one (for a sequence, the same one)')
     add_boundaries(sub, 'of the sequence (--parameterization, or --sequence)')
-    sub.add_argument('--degrees', action='store_true', help=DEGREES_HELP)
+    sub.add_argument('--degrees', action='store_true', help=PATH_DEGREES_HELP)
     sub.add_argument('--format', choices=('csv', 'json'), default='csv',
                      help='csv (a header row, then one row per sample) or json; default csv')
-    _common(sub, plot=False)
+    sub.add_argument('--timing', choices=PROFILES, default='linear', help=TIMING_HELP)
+    sub.add_argument('--duration', type=float, default=1.0, metavar='T',
+                     help='seconds from the first to the last sample; with a limit, the'
+                     ' least (the path takes longer where a limit needs it); default 1')
+    sub.add_argument('--max-angular-velocity', type=float, default=0.0, metavar='W',
+                     help='largest |omega| of the timed path, rad/s (deg/s with --degrees);'
+                     ' default 0: no limit')
+    sub.add_argument('--max-angular-acceleration', type=float, default=0.0, metavar='A',
+                     help='largest |alpha| of the timed path, rad/s^2 (deg/s^2 with'
+                     ' --degrees); not with --timing linear; default 0: no limit')
+    _common(sub, plot=True)
     sub.set_defaults(run=run_path)
 
     sub = commands.add_parser(

@@ -127,12 +127,25 @@ def comparison_text(document: dict) -> str:
     return '\n'.join(out) + '\n'
 
 
+#: The rate columns of ``path`` after d: time tau (s), omega (rad/s or deg/s), |alpha|.
+RATE_NAMES = ('tau', 'omega_x', 'omega_y', 'omega_z', 'angular_acceleration_norm')
+
+
 def path_rows(result: Plan, degrees: bool) -> List[dict]:
-    """Return one dict per sample: t, quaternion (x, y, z, w), angles or None, d."""
+    """
+    Return one dict per sample: t, quaternion (x, y, z, w), angles or None, d and the rates.
+
+    The rates are tau, omega and |alpha|, in the fixed frame, per second in the angles' unit.
+    """
     angles = None if result.angles is None else _angles(result.angles, degrees)
+    omega = _angles(result.angular_velocity, degrees)
+    alpha = _angles(np.linalg.norm(result.angular_acceleration, axis=-1), degrees)
     return [{'t': float(t), 'quaternion': q.tolist(),
-             'angles': None if angles is None else angles[i].tolist(), 'd': float(d)}
-            for i, (t, q, d) in enumerate(zip(result.t, result.quaternions, result.distances))]
+             'angles': None if angles is None else angles[i].tolist(), 'd': float(d),
+             'tau': float(tau), 'omega': omega[i].tolist(),
+             'angular_acceleration_norm': float(alpha[i])}
+            for i, (t, q, d, tau) in enumerate(zip(result.t, result.quaternions,
+                                                   result.distances, result.tau))]
 
 
 def path_document(result: Plan, candidate: Candidate, degrees: bool) -> dict:
@@ -143,18 +156,24 @@ def path_document(result: Plan, candidate: Candidate, degrees: bool) -> dict:
             'norm': comparison.norm, 'samples': comparison.samples, 'degrees': degrees,
             'total': candidate.total, 'max': candidate.max,
             'geodesic_angle': float(_angles(comparison.geodesic_angle, degrees)),
+            'timing': dict(result.report)['timing'], 'duration': result.duration,
+            'peak_angular_velocity': float(_angles(result.peak_angular_velocity, degrees)),
+            'peak_angular_acceleration': float(_angles(result.peak_angular_acceleration,
+                                                       degrees)),
             'rows': path_rows(result, degrees)}
 
 
 def path_csv(result: Plan, degrees: bool) -> str:
-    """Return the path as CSV: t, x, y, z, w, the angles where there are any, d."""
+    """Return the path as CSV: t, x, y, z, w, the angles where there are any, d, the rates."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator='\n')
     euler = result.angles is not None
-    writer.writerow(['t', 'x', 'y', 'z', 'w'] + (list(ANGLE_NAMES) if euler else []) + ['d'])
+    writer.writerow(['t', 'x', 'y', 'z', 'w'] + (list(ANGLE_NAMES) if euler else []) + ['d']
+                    + list(RATE_NAMES))
     for row in path_rows(result, degrees):
         writer.writerow([repr(v) for v in [row['t'], *row['quaternion'],
-                                           *(row['angles'] or []), row['d']]])
+                                           *(row['angles'] or []), row['d'], row['tau'],
+                                           *row['omega'], row['angular_acceleration_norm']]])
     return buffer.getvalue()
 
 

@@ -71,6 +71,9 @@ class Plan:
     linear_velocity: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # m/s
     linear_acceleration: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     duration: float = 0.0  # T, s
+    s: np.ndarray = field(default_factory=lambda: np.zeros(0))  # the path's parameter s(tau_i)
+    peak_angular_velocity: float = 0.0  # rad/s
+    peak_angular_acceleration: float = 0.0  # rad/s^2
 
     @property
     def ok(self) -> bool:
@@ -152,7 +155,8 @@ def _plan(request: PlanRequest) -> Plan:
     return Plan(level, message, t, quaternions, along, angles, candidate.distances,
                 report, comparison, timed.tau, timed.angular_velocity,
                 timed.angular_acceleration, timed.speed[:, None] * delta,
-                timed.acceleration[:, None] * delta, timed.duration)
+                timed.acceleration[:, None] * delta, timed.duration, timed.s,
+                timed.peak_angular_velocity, timed.peak_angular_acceleration)
 
 
 def _limit(value: float, name: str) -> float:

@@ -1,5 +1,5 @@
 """
-Figures of a comparison and of a study, with matplotlib (an optional extra).
+Figures of a comparison, of a timed path and of a study, with matplotlib (an optional extra).
 
 Figures are built with the object API on the Agg canvas: no pyplot state, no display.
 """
@@ -8,9 +8,14 @@ from typing import BinaryIO
 
 import numpy as np
 
-from .compare import Comparison, tied_best
+from .compare import Candidate, Comparison, tied_best
+from .geodesic import geodesic_path
 from .lines import COMBINATIONS, TRANSITIONS
+from .metrics import distance
+from .planner import Plan
+from .rates import candidate_path
 from .study import Study, STUDY_PARAMETERIZATIONS
+from .timing import profile
 
 INSTALL_HINT = ('--plot needs matplotlib, which is not installed; install it with'
                 " pip install 'so3_interp[plot]' (or pip install matplotlib)")
@@ -60,6 +65,48 @@ def comparison_figure(comparison: Comparison):
     bars.legend(handles=[Patch(color=colour, label=transition)
                          for colour, transition in zip(colours, TRANSITIONS)],
                 title='transition', ncol=4, loc='upper left')
+    return figure
+
+
+def path_figure(result: Plan, candidate: Candidate, degrees: bool = False):
+    """
+    Plot the angles (or quaternion), d and |omega| of a plan's candidate over its time tau.
+
+    d is taken at the plan's own samples s(tau_i), and the geodesic's |omega| under the same
+    timing and duration is drawn for reference: a long-way Euler line turns faster.
+    """
+    comparison = result.comparison
+    scale, unit = (180.0 / np.pi, 'deg') if degrees else (1.0, 'rad')
+    timing = dict(result.report)['timing']
+    figure = _figure(8.0, 9.0)
+    angles, distances, speeds = figure.subplots(3, 1, sharex=True)
+    if candidate.start is not None:
+        # The line itself, unwrapped, so the long way round shows as a long way.
+        line = candidate.start + result.s[:, None] * candidate.step
+        for k, name in enumerate(('alpha', 'beta', 'phi')):
+            angles.plot(result.tau, scale * line[:, k], label=name)
+        angles.set(ylabel=f'Euler angles ({unit}, unwrapped)')
+    else:
+        for k, name in enumerate('xyzw'):
+            angles.plot(result.tau, result.quaternions[:, k], label=name)
+        angles.set(ylabel='quaternion')
+    angles.legend(loc='best')
+    label = f' {candidate.label}' if candidate.label else ''
+    angles.set_title(f'{comparison.parameterization}{label}, timing {timing},'
+                     f' T = {result.duration:.4g} s')
+    _, matrices = candidate_path(comparison, candidate, result.s)
+    reference = geodesic_path(comparison.start, comparison.rotation_vector, result.s)
+    distances.plot(result.tau, distance(matrices, reference, comparison.norm),
+                   color='tab:red')
+    distances.set(ylabel=f'd, norm {comparison.norm}')
+    speed = profile(timing, result.t)[1] / result.duration
+    peak = scale * result.peak_angular_velocity
+    speeds.plot(result.tau, scale * np.linalg.norm(result.angular_velocity, axis=-1),
+                color='tab:red', label=f'this path, peak {peak:.4g}')
+    speeds.plot(result.tau, scale * comparison.geodesic_angle * speed, color='0.4',
+                linestyle='--', label='the geodesic, same timing')
+    speeds.set(xlabel='tau (s)', ylabel=f'|omega| ({unit}/s)')
+    speeds.legend(loc='best')
     return figure
 
 

@@ -30,6 +30,7 @@ THESIS_RA = ('-0.2795', '-0.6941', '0.6634', '0.9237', '-0.0058', '0.3830', '-0.
 THESIS_RB = ('-0.9769', '0.1285', '0.1710', '0.1955', '0.8608', '0.4698', '-0.0868',
              '0.4924', '-0.8660')
 PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
+RATE_NAMES = ('tau', 'omega_x', 'omega_y', 'omega_z', 'angular_acceleration_norm')
 
 
 def run(*args, env=None, **kwargs) -> subprocess.CompletedProcess:
@@ -168,9 +169,9 @@ def test_path_csv():
     out = ok('path', '--parameterization', 'ZYZ', '--start', *START, '--goal', *GOAL,
              '--degrees', '--samples', '5')
     rows = list(csv.reader(io.StringIO(out)))
-    assert rows[0] == ['t', 'x', 'y', 'z', 'w', 'alpha', 'beta', 'phi', 'd']
+    assert rows[0] == ['t', 'x', 'y', 'z', 'w', 'alpha', 'beta', 'phi', 'd', *RATE_NAMES]
     values = np.array(rows[1:], dtype=float)
-    assert values.shape == (5, 9)
+    assert values.shape == (5, 14)
     np.testing.assert_allclose(values[:, 0], [0, 0.25, 0.5, 0.75, 1])
     # 1A1B SSS: every angle goes the short way, linearly in t.
     np.testing.assert_allclose(values[:, 5:8], np.array([30, 50, 70]) + values[:, :1]
@@ -188,7 +189,8 @@ def test_path_json_named_candidate_and_other_parameterizations(thesis_json):
     assert (doc['transition'], doc['combination']) == ('1A2B', 'SLL')
     assert doc['total'] == pytest.approx(thesis_json['table']['1A2B']['SLL'], rel=1e-9)
     assert len(doc['rows']) == 100
-    assert set(doc['rows'][0]) == {'t', 'quaternion', 'angles', 'd'}
+    assert set(doc['rows'][0]) == {'t', 'quaternion', 'angles', 'd', 'tau', 'omega',
+                                   'angular_acceleration_norm'}
     np.testing.assert_allclose(doc['rows'][0]['angles'], [30, 50, 70], atol=1e-9)
     np.testing.assert_allclose(doc['rows'][-1]['angles'], [250, 210, 260], atol=1e-9)  # 2B
     geodesic = json.loads(ok('path', '--parameterization', 'geodesic', '--sequence', 'ZYZ',
@@ -199,7 +201,7 @@ def test_path_json_named_candidate_and_other_parameterizations(thesis_json):
     out = ok('path', '--parameterization', 'quaternion', '--start-quat', '0', '0', '0', '1',
              '--goal-quat', '0', '0', '1', '0', '--samples', '3')
     rows = list(csv.reader(io.StringIO(out)))
-    assert rows[0] == ['t', 'x', 'y', 'z', 'w', 'd'] and len(rows) == 4
+    assert rows[0] == ['t', 'x', 'y', 'z', 'w', 'd', *RATE_NAMES] and len(rows) == 4
     np.testing.assert_allclose(np.array(rows[2][1:5], dtype=float),
                                [0, 0, np.sqrt(0.5), np.sqrt(0.5)])
 
