@@ -6,7 +6,8 @@ Benchmarks of the so3_interp core against what a user would pick instead, in one
    work built from scipy and against a per-sample loop written as the thesis's MATLAB code.
 2. ``euler_to_matrix`` on 10^6 angle triples against scipy, for each of the 12 sequences.
 3. ``compare`` for N = 10^2 ... 10^5: time and tracemalloc peak per sample.
-4. One planner request as the node makes it (N = 100): median latency.
+4. One planner request as the node makes it (N = 100): median latency, and the cost of its
+   rates and timing as a ratio to the plan without them.
 
 Every time is the median over interleaved repeats, so a baseline and the core share the
 machine's load.  ``--quick`` runs tiny sizes in a few seconds (a smoke test for CI);
@@ -39,6 +40,8 @@ from scipy.spatial.transform import Rotation, Slerp  # noqa: E402
 
 import so3_interp  # noqa: E402, I100
 from so3_interp import compare, euler_to_matrix, plan, PlanRequest, SEQUENCES  # noqa: E402
+from so3_interp.rates import candidate_rates  # noqa: E402
+from so3_interp.timing import time_path  # noqa: E402
 
 THESIS = ('ZYZ', (30.0, 50.0, 70.0), (70.0, 150.0, 80.0))
 #: Which solution sets (start, goal) the 4 transitions join, and the S/L way of each angle in
@@ -304,19 +307,34 @@ def bench_planner(quick: bool) -> str:
     # Unit quaternions (x, y, z, w), as a ROS pose carries them.
     start, goal = (tuple(q / np.linalg.norm(q)) for q in (np.array([0.1, 0.2, 0.3, 0.9]),
                                                           np.array([0.3, -0.2, 0.4, 0.8])))
+    timed = {'timing': 'quintic', 'max_angular_velocity': 1.0}
     requests = [
         ('node default (geodesic)', PlanRequest(start, goal)),
         ('ZYZ, best of 32 candidates', PlanRequest(start, goal, 'ZYZ')),
         ('ZYZ, gimbal-locked start (identity)', PlanRequest((0.0, 0.0, 0.0, 1.0), goal, 'ZYZ')),
+        ('geodesic, quintic, velocity limit', PlanRequest(start, goal, **timed)),
+        ('ZYZ best, quintic, velocity limit', PlanRequest(start, goal, 'ZYZ', **timed)),
     ]
     rows = []
     for name, request in requests:
-        assert plan(request).level == 'OK', plan(request).message
-        seconds, = median_times([lambda: plan(request)], repeats=5 if quick else 21,
-                                budget=0.005 if quick else 0.05)
-        rows.append([name, f'{seconds * 1e3:.2f}'])
+        result = plan(request)
+        assert result.level == 'OK', result.message
+        # The rates and timing step alone, on the plan's own comparison and candidate.
+        candidate = result.comparison.select(request.transition, request.combination)
+        step = functools.partial(time_path, functools.partial(
+            candidate_rates, result.comparison, candidate), request.timing, result.t,
+            request.duration, request.max_angular_velocity, request.max_angular_acceleration)
+        seconds, rates = median_times([lambda: plan(request), step],
+                                      repeats=5 if quick else 21,
+                                      budget=0.005 if quick else 0.05)
+        ratio = seconds / (seconds - rates)
+        rows.append([name, f'{seconds * 1e3:.2f}', f'{rates * 1e3:.3f}', f'{ratio:.2f}',
+                     verdict(ratio <= 1.3)])
     return ('### 4. planner.plan, one request as the node makes it (N = 100), no ROS\n\n'
-            + table(['request', 'median ms'], rows))
+            + table(['request', 'median ms', 'rates and timing ms',
+                     'ratio to the plan without them', 'target <= 1.3'], rows)
+            + '\n\nRates and timing: so3_interp.timing.time_path with'
+            ' so3_interp.rates.candidate_rates, timed alone; the ratio is plan / (plan - it).')
 
 
 def profile_compare() -> str:

@@ -104,7 +104,7 @@ def path_figure(result: Plan, candidate: Candidate, degrees: bool = False):
     speeds.plot(result.tau, scale * np.linalg.norm(result.angular_velocity, axis=-1),
                 color='tab:red', label=f'this path, peak {peak:.4g}')
     speeds.plot(result.tau, scale * comparison.geodesic_angle * speed, color='0.4',
-                linestyle='--', label='the geodesic, same timing')
+                linestyle='--', label='the geodesic, same timing and T')
     speeds.set(xlabel='tau (s)', ylabel=f'|omega| ({unit}/s)')
     speeds.legend(loc='best')
     return figure
