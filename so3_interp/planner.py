@@ -153,10 +153,13 @@ def _plan(request: PlanRequest) -> Plan:
     level = 'WARN' if warnings else 'OK'
     message = '; '.join(warnings) or f'{samples} samples, total {candidate.total:.6g}'
     return Plan(level, message, t, quaternions, along, angles, candidate.distances,
-                report, comparison, timed.tau, timed.angular_velocity,
-                timed.angular_acceleration, timed.speed[:, None] * delta,
-                timed.acceleration[:, None] * delta, timed.duration, timed.s,
-                timed.peak_angular_velocity, timed.peak_angular_acceleration)
+                report, comparison, tau=timed.tau, angular_velocity=timed.angular_velocity,
+                angular_acceleration=timed.angular_acceleration,
+                linear_velocity=timed.speed[:, None] * delta,
+                linear_acceleration=timed.acceleration[:, None] * delta,
+                duration=timed.duration, s=timed.s,
+                peak_angular_velocity=timed.peak_angular_velocity,
+                peak_angular_acceleration=timed.peak_angular_acceleration)
 
 
 def _limit(value: float, name: str) -> float:
