@@ -83,22 +83,22 @@ def _corners() -> np.ndarray:
 
 
 def shortest_duration(peak_velocity: float, peak_acceleration: float, duration: float,
-                      max_velocity: float, max_acceleration: float) -> float:
+                      max_angular_velocity: float, max_angular_acceleration: float) -> float:
     """
     Return the shortest T >= ``duration`` within the limits (0: none), from peaks at T = 1.
 
     Peak |omega| is ``peak_velocity`` / T and peak |alpha| ``peak_acceleration`` / T^2.
     """
     least = [duration]
-    if max_velocity > 0:
-        least.append(peak_velocity / max_velocity)
-    if max_acceleration > 0:
-        least.append(math.sqrt(peak_acceleration / max_acceleration))
+    if max_angular_velocity > 0:
+        least.append(peak_velocity / max_angular_velocity)
+    if max_angular_acceleration > 0:
+        least.append(math.sqrt(peak_acceleration / max_angular_acceleration))
     return max(least)
 
 
 def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
-              max_velocity: float = 0.0, max_acceleration: float = 0.0) -> Timed:
+              max_angular_velocity: float = 0.0, max_angular_acceleration: float = 0.0) -> Timed:
     """
     Time a path whose rates in s are ``rates(s)`` under profile ``name``, sampled at t_i T.
 
@@ -107,11 +107,11 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
     ValueError: its speed steps at both ends, which no duration bounds.
     """
     choice(name, 'timing', PROFILES)
-    if name == 'linear' and max_acceleration > 0:
-        raise ValueError(f'max_angular_acceleration {max_acceleration!r} needs a timing that'
-                         ' starts and stops at rest (cubic, quintic or trapezoidal): linear'
-                         ' steps its velocity at both ends')
-    limited = max_velocity > 0 or max_acceleration > 0
+    if name == 'linear' and max_angular_acceleration > 0:
+        raise ValueError(f'max_angular_acceleration {max_angular_acceleration!r} needs a'
+                         ' timing that starts and stops at rest (cubic, quintic or'
+                         ' trapezoidal): linear steps its velocity at both ends')
+    limited = max_angular_velocity > 0 or max_angular_acceleration > 0
     u = np.concatenate([t, _corners(), np.linspace(0.0, 1.0, LIMIT_GRID)]) if limited else t
     s, speed, acceleration = profile(name, u)
     omega, alpha = rates(s)
@@ -120,7 +120,7 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
     omega = omega * speed[:, None]
     total = shortest_duration(float(np.max(np.linalg.norm(omega, axis=-1))),
                               float(np.max(np.linalg.norm(alpha, axis=-1))), duration,
-                              max_velocity, max_acceleration)
+                              max_angular_velocity, max_angular_acceleration)
     omega = omega / total
     alpha = alpha / total**2
     n = t.size
