@@ -27,12 +27,14 @@ PROFILES = ('linear', 'cubic', 'quintic', 'trapezoidal')
 #: The trapezoid's acceleration (and deceleration) phase, a fraction of T: thirds, so its
 #: peak sigma' is 1.5, as the cubic's, and its peak sigma'' 4.5, below the cubic's 6.
 ACCEL_FRACTION = 1.0 / 3.0
-#: Points u_i = i / (LIMIT_GRID - 1) on which the peaks are found when a limit is set, in
-#: addition to the samples themselves and both sides of the trapezoid's corners, where its
-#: sigma'' jumps.  A grid's peak of a smooth |f| falls short of the continuous one by about
-#: (h^2 / 8) |f''| / |f|: at h = 5e-4 by at most 3.5e-7 relative for the thesis pair's
-#: candidates (test_timing measures it against a grid 10 times finer).
-LIMIT_GRID = 2001
+#: When a limit is set, the peaks are found on the samples, both sides of the trapezoid's
+#: corners (where its sigma'' jumps) and COARSE_GRID points u_i = i / (COARSE_GRID - 1), then
+#: on LOCAL_GRID points across the two coarse cells beside the largest |omega| and the
+#: largest |alpha|.  The local spacing, 1.2e-4, leaves the continuous peak of a smooth |f|
+#: (h^2 / 8) |f''| / |f| above the found one, below 1e-7 relative for the thesis pair's
+#: candidates (test_timing checks 1e-6 against a uniform grid of 20010 points).
+COARSE_GRID = 257
+LOCAL_GRID = 65
 #: The longest duration accepted (s): one day, a guard against a mistyped unit.
 MAX_DURATION = 86400.0
 
@@ -60,19 +62,19 @@ def profile(name: str, u: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarra
     u = np.asarray(u, dtype=np.float64)
     if name == 'linear':
         return u, np.ones_like(u), np.zeros_like(u)
+    square, rest = u * u, 1 - u
     if name == 'cubic':
-        return u * u * (3 - 2 * u), 6 * u * (1 - u), 6 - 12 * u
+        return square * (3 - 2 * u), 6 * u * rest, 6 - 12 * u
     if name == 'quintic':
-        return (u**3 * (10 + u * (-15 + 6 * u)), 30 * u * u * (1 - u) ** 2,
-                60 * u * (1 - u) * (1 - 2 * u))
+        return (square * u * (10 + u * (6 * u - 15)), 30 * square * rest * rest,
+                60 * u * rest * (1 - 2 * u))
     f = ACCEL_FRACTION
     top = 1 / (1 - f)  # the cruise speed: the area under sigma' is 1
     rise = top / f
-    late = 1 - u
-    sigma = np.where(u < f, 0.5 * rise * u * u,
-                     np.where(late < f, 1 - 0.5 * rise * late * late, top * (u - 0.5 * f)))
-    speed = np.where(u < f, rise * u, np.where(late < f, rise * late, top))
-    acceleration = np.where(u < f, rise, np.where(late < f, -rise, 0.0))
+    sigma = np.where(u < f, 0.5 * rise * square,
+                     np.where(rest < f, 1 - 0.5 * rise * rest * rest, top * (u - 0.5 * f)))
+    speed = np.where(u < f, rise * u, np.where(rest < f, rise * rest, top))
+    acceleration = np.where(u < f, rise, np.where(rest < f, -rise, 0.0))
     return sigma, speed, acceleration
 
 
@@ -111,19 +113,32 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
         raise ValueError(f'max_angular_acceleration {max_angular_acceleration!r} needs a'
                          ' timing that starts and stops at rest (cubic, quintic or'
                          ' trapezoidal): linear steps its velocity at both ends')
+    n = t.size
     limited = max_angular_velocity > 0 or max_angular_acceleration > 0
-    u = np.concatenate([t, _corners(), np.linspace(0.0, 1.0, LIMIT_GRID)]) if limited else t
-    s, speed, acceleration = profile(name, u)
-    omega, alpha = rates(s)
-    # The rates at T = 1; the chain rule, then T scales them.
-    alpha = alpha * (speed * speed)[:, None] + omega * acceleration[:, None]
-    omega = omega * speed[:, None]
+    u = np.concatenate([t, _corners(), np.linspace(0.0, 1.0, COARSE_GRID)]) if limited else t
+    s, speed, acceleration, omega, alpha = _unit_rates(rates, name, u)
+    if limited:
+        cell = 1.0 / (COARSE_GRID - 1)
+        local = np.clip(np.concatenate([
+            u[np.argmax(np.linalg.norm(rate, axis=-1))] + np.linspace(-cell, cell, LOCAL_GRID)
+            for rate in (omega, alpha)]), 0.0, 1.0)
+        refined = _unit_rates(rates, name, local)
+        omega = np.concatenate([omega, refined[3]])
+        alpha = np.concatenate([alpha, refined[4]])
     total = shortest_duration(float(np.max(np.linalg.norm(omega, axis=-1))),
                               float(np.max(np.linalg.norm(alpha, axis=-1))), duration,
                               max_angular_velocity, max_angular_acceleration)
+    # T scales the rates at T = 1; the peaks are taken after scaling, as the samples are.
     omega = omega / total
     alpha = alpha / total**2
-    n = t.size
     return Timed(t * total, s[:n], speed[:n] / total, acceleration[:n] / total**2,
                  omega[:n], alpha[:n], total, float(np.max(np.linalg.norm(omega, axis=-1))),
                  float(np.max(np.linalg.norm(alpha, axis=-1))))
+
+
+def _unit_rates(rates: Rates, name: str, u: np.ndarray):
+    """Return s, s', s'', omega and alpha (chain rule) at normalized times u, for T = 1."""
+    s, speed, acceleration = profile(name, u)
+    omega, alpha = rates(s)
+    alpha = alpha * (speed * speed)[:, None] + omega * acceleration[:, None]
+    return s, speed, acceleration, omega * speed[:, None], alpha

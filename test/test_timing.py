@@ -7,7 +7,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 from so3_interp.compare import compare
 from so3_interp.rates import candidate_rates
-from so3_interp.timing import (ACCEL_FRACTION, LIMIT_GRID, profile, PROFILES,
+from so3_interp.timing import (ACCEL_FRACTION, profile, PROFILES,
                                shortest_duration, time_path)
 
 U = np.linspace(0.0, 1.0, 201)
@@ -124,10 +124,10 @@ def test_limits_hold_on_the_samples_and_the_duration_is_the_shortest(
 
 @pytest.mark.parametrize('name', ('cubic', 'quintic', 'trapezoidal'))
 @pytest.mark.parametrize('parameterization', ('ZYZ', 'rotation_vector', 'quaternion'))
-def test_reported_peaks_are_those_of_a_ten_times_finer_grid_to_1e_6(name, parameterization):
+def test_reported_peaks_are_those_of_a_fine_uniform_grid_to_1e_6(name, parameterization):
     comparison, rates = thesis_rates(parameterization)
     timed = time_path(rates, name, comparison.t, 1.0, 1.0, 1.0)
-    dense = np.concatenate([np.linspace(0, 1, 10 * LIMIT_GRID),
+    dense = np.concatenate([np.linspace(0, 1, 20010),
                             [np.nextafter(ACCEL_FRACTION, 0), 1 - ACCEL_FRACTION]])
     fine = time_path(rates, name, dense, timed.duration)
     assert np.max(np.linalg.norm(fine.angular_velocity, axis=-1)) == pytest.approx(
