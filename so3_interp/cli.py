@@ -34,7 +34,8 @@ PATH_DEGREES_HELP = (DEGREES_HELP + '; rates are then in deg/s and deg/s^2, the 
                      ' --max-angular-velocity and --max-angular-acceleration too')
 TIMING_HELP = ('the motion along the path in time s(tau): linear (uniform, the default), cubic'
                ' (at rest at both ends), quintic (minimum jerk), trapezoidal (accelerate,'
-               f' cruise, decelerate; {ACCEL_FRACTION:.3g} of the duration each way)')
+               f' cruise, decelerate; {round(100 * ACCEL_FRACTION)} percent of the duration each'
+               ' way)')
 NORM_HELP = ("matrix norm of d(t_i) = ||R(t_i) - R_geo(t_i)||: 1 (max column sum, the thesis's"
              ' choice), 2, inf, fro, or angle (geodesic angle, radians); default 1')
 
@@ -131,6 +132,10 @@ def run_path(args: argparse.Namespace) -> str:
                                  f' {args.parameterization}')
     limits = [_limit(args, flag) for flag in ('--max-angular-velocity',
                                               '--max-angular-acceleration')]
+    if args.timing == 'linear' and limits[1] > 0:
+        raise ValueError(f'--max-angular-acceleration {args.max_angular_acceleration:g} needs'
+                         ' --timing cubic, quintic or trapezoidal: linear steps its velocity'
+                         ' at both ends')
     if not (math.isfinite(args.duration) and args.duration > 0):
         raise ValueError(f'--duration must be a finite number of seconds > 0, got'
                          f' {args.duration:g}')

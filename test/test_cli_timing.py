@@ -64,7 +64,8 @@ def test_timed_json_reports_duration_and_peaks(capsys):
     (('--max-angular-velocity', '-1'), '--max-angular-velocity must be a finite number >= 0'),
     (('--max-angular-acceleration', 'inf', '--timing', 'cubic'),
      '--max-angular-acceleration must be a finite number >= 0'),
-    (('--max-angular-acceleration', '1'), 'needs a timing that starts and stops at rest'),
+    (('--max-angular-acceleration', '1'), '--max-angular-acceleration 1 needs --timing cubic,'
+                                          ' quintic or trapezoidal'),
 ])
 def test_bad_timing_arguments_exit_2_with_one_line(capsys, args, message):
     code, out, err = main(capsys, *THESIS_PATH, *args)
@@ -84,3 +85,13 @@ def test_path_plot_is_a_png(capsys, tmp_path):
                         '0', '0', '0', '1', '--goal-quat', '0', '0', '1', '0', '--plot',
                         str(tmp_path / 'q.png'))
     assert code == 0, err
+
+
+def test_path_help_names_the_timing_options_and_rate_units(capsys):
+    with pytest.raises(SystemExit):
+        cli.main(['path', '--help'])
+    text = ' '.join(capsys.readouterr().out.split())
+    for option in ('--timing', '--duration', '--max-angular-velocity',
+                   '--max-angular-acceleration'):
+        assert option in text
+    assert 'deg/s and deg/s^2' in text and '33 percent' in text
