@@ -4,8 +4,8 @@ The so3_interp ROS 2 node: parameters, the ~/interpolate service, topics and the
 Only an adapter: the planner (:mod:`so3_interp.planner`) does validation, the choice, the
 samples, their timing and rates; :mod:`so3_interp.node_params` and
 :mod:`so3_interp.node_plan` hold the parameter rules, frames, stamps and the stream
-schedule.  The service callback answers first; the
-topics are published right after, from a guard condition, so they never delay the response.
+schedule.  The service callback answers first; the topics are published right after, from a
+guard condition, so they never delay the response.
 """
 
 import array
@@ -103,15 +103,14 @@ def quaternion_message(pose: PoseStamped) -> QuaternionStamped:
     return message
 
 
-def angular_velocity_message(pose: PoseStamped, omega: List[float]) -> Vector3Stamped:
-    """Make the ~/angular_velocity message of one sample: omega (rad/s), the pose's stamp."""
-    x, y, z = omega
-    return Vector3Stamped(header=pose.header, vector=Vector3(x=x, y=y, z=z))
-
-
 def _vector(values: List[float]) -> Vector3:
     x, y, z = values
     return Vector3(x=x, y=y, z=z)
+
+
+def angular_velocity_message(pose: PoseStamped, omega: List[float]) -> Vector3Stamped:
+    """Make the ~/angular_velocity message of one sample: omega (rad/s), the pose's stamp."""
+    return Vector3Stamped(header=pose.header, vector=_vector(omega))
 
 
 def trajectory_message(result: Plan, header: Header, joint: str) -> MultiDOFJointTrajectory:
