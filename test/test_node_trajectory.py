@@ -124,3 +124,21 @@ def test_acceleration_limit_with_linear_timing_is_refused_per_request(ros):  # n
     assert ros.spin_until(lambda: reports)
     status = reports[-1].status[0]
     assert status.level == DiagnosticStatus.ERROR and 'linear' in status.message
+
+
+def test_refilled_trajectory_follows_each_plan_as_n_changes(ros):  # noqa: F811
+    node = ros.start(stream='off', samples=12, timing='cubic')
+    trajectories = ros.subscribe(MultiDOFJointTrajectory, 'trajectory')
+    for count, (samples, goal) in enumerate(((12, THESIS_GOAL), (4, THESIS_START),
+                                             (7, THESIS_GOAL)), start=1):
+        node.set_parameters([Parameter('samples', value=samples)])
+        ros.call(request(start=THESIS_START, goal=goal))
+        assert ros.spin_until(lambda: len(trajectories) == count)
+        points = trajectories[-1].points
+        expected = plan(PlanRequest(start=THESIS_START, goal=goal, samples=samples,
+                                    timing='cubic'))
+        assert len(points) == samples
+        np.testing.assert_array_equal([quaternion(p.transforms[0].rotation) for p in points],
+                                      expected.quaternions)
+        np.testing.assert_array_equal([vector(p.velocities[0].angular) for p in points],
+                                      expected.angular_velocity)
