@@ -106,11 +106,15 @@ def _set_vector(vector: Vector3, values: List[float]) -> None:
     vector.x, vector.y, vector.z = values
 
 
-def angular_velocity_message(pose: PoseStamped, omega: List[float]) -> Vector3Stamped:
-    """Make the ~/angular_velocity message of one sample: omega (rad/s), the pose's stamp."""
-    message = Vector3Stamped(header=pose.header)
-    _set_vector(message.vector, omega)
-    return message
+def fill_rates(messages: List[Vector3Stamped], poses: List[PoseStamped],
+               omega: np.ndarray) -> List[Vector3Stamped]:
+    """Write the ~/angular_velocity messages in place: omega (rad/s) with each pose's stamp."""
+    del messages[len(poses):]
+    messages.extend(Vector3Stamped() for _ in range(len(poses) - len(messages)))
+    for message, pose, values in zip(messages, poses, omega.tolist()):
+        message.header = pose.header
+        _set_vector(message.vector, values)
+    return messages
 
 
 def fill_trajectory(message: MultiDOFJointTrajectory, result: Plan, header: Header,
@@ -283,8 +287,7 @@ class Interpolator(Node):
                                                  answer.header, answer.joint_name))
         if answer.stream == 'off':
             return
-        self._rates = [angular_velocity_message(pose, omega) for pose, omega in
-                       zip(self._poses, answer.plan.angular_velocity.tolist())]
+        fill_rates(self._rates, self._poses, answer.plan.angular_velocity)
         if answer.stream == 'burst':
             for index in range(len(self._poses)):
                 self._publish_sample(index)
