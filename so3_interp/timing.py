@@ -43,7 +43,12 @@ Rates = Callable[[np.ndarray], Tuple[np.ndarray, np.ndarray]]
 
 @dataclass(frozen=True)
 class Timed:
-    """A path in time at tau_i = t_i T: parameters, their rates and the angular rates."""
+    """
+    A path in time at tau_i = t_i T: parameters, their rates and the angular rates.
+
+    The peaks are over the samples, and with a limit over the search points of COARSE_GRID
+    and LOCAL_GRID too; linear's steps at tau = 0 and T are not in its peak |alpha|.
+    """
 
     tau: np.ndarray  # (N,) s
     s: np.ndarray  # (N,) the path's parameter at tau_i
@@ -53,7 +58,7 @@ class Timed:
     angular_acceleration: np.ndarray  # (N, 3) rad/s^2, fixed frame
     duration: float  # T, s
     peak_angular_velocity: float  # rad/s
-    peak_angular_acceleration: float  # rad/s^2, inside (0, T) for linear
+    peak_angular_acceleration: float  # rad/s^2
 
 
 def profile(name: str, u: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
