@@ -1,10 +1,11 @@
 """
 The so3_interp ROS 2 node: parameters, the ~/interpolate service, topics and the stream.
 
-Only an adapter: the planner (:mod:`so3_interp.planner`) does validation, the choice and the
-samples; :mod:`so3_interp.node_params` and :mod:`so3_interp.node_plan` hold the parameter
-rules, frames, stamps and the stream schedule.  The service callback answers first; the
-topics are published right after, from a guard condition, so they never delay the response.
+Only an adapter: the planner (:mod:`so3_interp.planner`) does validation, the choice, the
+samples, their timing and rates; :mod:`so3_interp.node_params` and
+:mod:`so3_interp.node_plan` hold the parameter rules, frames, stamps and the stream
+schedule.  The service callback answers first; the topics are published right after, from a
+guard condition, so they never delay the response.
 """
 
 import array
@@ -13,7 +14,8 @@ from dataclasses import dataclass
 from typing import Any, Deque, List, Optional, Tuple
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PoseArray, PoseStamped, QuaternionStamped
+from geometry_msgs.msg import (PoseArray, PoseStamped, QuaternionStamped, Transform, Twist,
+                               Vector3, Vector3Stamped)
 from nav_msgs.srv import GetPlan
 import numpy as np
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
@@ -26,6 +28,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray, Header, MultiArrayDimension
+from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 from .node_params import canonical, constraints, PARAMETERS, ParameterSpec, validate
 from .node_plan import NS_PER_S, refusal, resolve_frame, Schedule, stamps, start_time
@@ -33,10 +36,12 @@ from .planner import Plan, plan, PlanRequest
 
 LEVELS = {'OK': DiagnosticStatus.OK, 'WARN': DiagnosticStatus.WARN,
           'ERROR': DiagnosticStatus.ERROR}
-#: ~/path and ~/report: a late subscriber (RViz, ros2 topic echo) still gets the last one.
+#: ~/path, ~/trajectory and ~/report: a late subscriber (RViz, ros2 topic echo) still gets
+#: the last one.
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-#: ~/orientation keeps this many messages, enough for a burst of 1000 samples.
+#: ~/orientation and ~/angular_velocity keep this many messages, enough for a burst of 1000
+#: samples.
 STREAM_DEPTH = 1000
 #: The longest wait of the executor in :func:`spin` (s).
 SPIN_TIMEOUT = 0.25
@@ -49,7 +54,7 @@ class Answer:
     plan: Plan
     header: Header
     stream: str
-    duration: float
+    joint_name: str
 
 
 def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
@@ -97,6 +102,58 @@ def quaternion_message(pose: PoseStamped) -> QuaternionStamped:
     return message
 
 
+def _set_vector(vector: Vector3, values: List[float]) -> None:
+    vector.x, vector.y, vector.z = values
+
+
+def fill_rates(messages: List[Vector3Stamped], poses: List[PoseStamped],
+               omega: np.ndarray) -> List[Vector3Stamped]:
+    """Write the ~/angular_velocity messages in place: omega (rad/s) with each pose's stamp."""
+    del messages[len(poses):]
+    messages.extend(Vector3Stamped() for _ in range(len(poses) - len(messages)))
+    for message, pose, values in zip(messages, poses, omega.tolist()):
+        message.header = pose.header
+        _set_vector(message.vector, values)
+    return messages
+
+
+def fill_trajectory(message: MultiDOFJointTrajectory, result: Plan, header: Header,
+                    joint: str) -> MultiDOFJointTrajectory:
+    """
+    Write the ~/trajectory message in place: one joint, N points with pose, twists, time.
+
+    The transform is the position line and the orientation; the velocities are the position
+    line's and the angular velocity, both in the plan's frame; the accelerations are their
+    rates.  In place, as :func:`fill_poses`: refilling 100 points costs 0.24 ms, building
+    them 1.36 ms.
+    """
+    message.header = header
+    message.joint_names = [joint]
+    points = message.points
+    size = len(result.t)
+    del points[size:]
+    points.extend(MultiDOFJointTrajectoryPoint(
+        transforms=[Transform()], velocities=[Twist()], accelerations=[Twist()])
+        for _ in range(size - len(points)))
+    secs, nanosecs = stamps(0, result.t, result.duration)
+    for point, (x, y, z, w), position, velocity, acceleration, omega, alpha, sec, nanosec in zip(
+            points, result.quaternions.tolist(), result.positions.tolist(),
+            result.linear_velocity.tolist(), result.linear_acceleration.tolist(),
+            result.angular_velocity.tolist(), result.angular_acceleration.tolist(),
+            secs, nanosecs):
+        transform = point.transforms[0]
+        _set_vector(transform.translation, position)
+        rotation = transform.rotation
+        rotation.x, rotation.y, rotation.z, rotation.w = x, y, z, w
+        for twist, linear, angular in ((point.velocities[0], velocity, omega),
+                                       (point.accelerations[0], acceleration, alpha)):
+            _set_vector(twist.linear, linear)
+            _set_vector(twist.angular, angular)
+        elapsed = point.time_from_start
+        elapsed.sec, elapsed.nanosec = sec, nanosec
+    return message
+
+
 def report_message(name: str, result: Plan, header: Header) -> DiagnosticArray:
     """Make the ~/report message: one status, the plan's level, message and report rows."""
     status = DiagnosticStatus(
@@ -122,6 +179,8 @@ class Interpolator(Node):
         # The current plan's samples: the response, ~/path and the stream read them, and the
         # next served plan refills them, after it has stopped the stream.
         self._poses: List[PoseStamped] = []
+        self._trajectory_message = MultiDOFJointTrajectory()
+        self._rates: List[Vector3Stamped] = []  # omega of each pose, for the stream
         self._fresh: Optional[Answer] = None
         self._reports: Deque[Tuple[Plan, Header]] = deque()
         self._stream_timer = None
@@ -136,7 +195,11 @@ class Interpolator(Node):
                 self.set_parameters([Parameter(spec.name, value=value)])
         self._orientation = self.create_publisher(QuaternionStamped, '~/orientation',
                                                   STREAM_DEPTH)
+        self._angular_velocity = self.create_publisher(Vector3Stamped, '~/angular_velocity',
+                                                       STREAM_DEPTH)
         self._path = self.create_publisher(PoseArray, '~/path', LATCHED)
+        self._trajectory = self.create_publisher(MultiDOFJointTrajectory, '~/trajectory',
+                                                 LATCHED)
         self._distance = self.create_publisher(Float64MultiArray, '~/distance', 10)
         self._report = self.create_publisher(DiagnosticArray, '~/report', LATCHED)
         # Triggered by the service callback: the executor runs it after sending the response.
@@ -189,16 +252,20 @@ class Interpolator(Node):
                 parameterization=values['parameterization'],
                 combination=values['combination'], transition=values['transition'],
                 samples=values['samples'], norm=values['norm'], tolerance=request.tolerance,
-                start_position=(p0.x, p0.y, p0.z), goal_position=(p1.x, p1.y, p1.z)))
+                start_position=(p0.x, p0.y, p0.z), goal_position=(p1.x, p1.y, p1.z),
+                timing=values['timing'], duration=values['duration'],
+                max_angular_velocity=values['max_angular_velocity'],
+                max_angular_acceleration=values['max_angular_acceleration']))
         else:
             result = refusal(reason)
         if result.ok:
             # A new plan preempts the running stream (a refused request leaves it running).
             self._stop_stream()
-            secs, nanosecs = stamps(t0, result.t, values['duration'])
+            # tau_i = t_i T: the timing's samples are uniform in time too.
+            secs, nanosecs = stamps(t0, result.t, result.duration)
             response.plan.poses = fill_poses(self._poses, result, header.frame_id, secs,
                                              nanosecs)
-            self._fresh = Answer(result, header, values['stream'], values['duration'])
+            self._fresh = Answer(result, header, values['stream'], values['joint_name'])
         if result.level == 'ERROR':
             self.get_logger().error(f'interpolate refused: {result.message}')
         elif result.level == 'WARN':
@@ -216,11 +283,16 @@ class Interpolator(Node):
         self._path.publish(PoseArray(header=answer.header,
                                      poses=[message.pose for message in self._poses]))
         self._distance.publish(distance_message(answer.plan.distances))
+        self._trajectory.publish(fill_trajectory(self._trajectory_message, answer.plan,
+                                                 answer.header, answer.joint_name))
+        if answer.stream == 'off':
+            return
+        fill_rates(self._rates, self._poses, answer.plan.angular_velocity)
         if answer.stream == 'burst':
-            for message in self._poses:
-                self._orientation.publish(quaternion_message(message))
-        elif answer.stream == 'realtime':
-            schedule = Schedule(answer.plan.t, answer.duration)
+            for index in range(len(self._poses)):
+                self._publish_sample(index)
+        else:
+            schedule = Schedule(answer.plan.t, answer.plan.duration)
             self._stream = (schedule, self.get_clock().now().nanoseconds)
             self._stream_timer = self.create_timer(schedule.tick, self._tick)
             self._tick()
@@ -229,9 +301,13 @@ class Interpolator(Node):
         schedule, started = self._stream
         elapsed = (self.get_clock().now().nanoseconds - started) / NS_PER_S
         for index in schedule.due(elapsed):
-            self._orientation.publish(quaternion_message(self._poses[index]))
+            self._publish_sample(index)
         if schedule.done:
             self._stop_stream()
+
+    def _publish_sample(self, index: int) -> None:
+        self._orientation.publish(quaternion_message(self._poses[index]))
+        self._angular_velocity.publish(self._rates[index])
 
     def _stop_stream(self) -> None:
         if self._stream_timer is not None:
