@@ -3,8 +3,8 @@ Every candidate path of a parameterization measured against the geodesic, and th
 
 For an Euler sequence that is the 4 x 8 table of thesis Table 5.1.  Where a boundary is at
 gimbal lock, its solution sets are a one-parameter family; each candidate then uses the
-family member that minimizes its own total distance (a grid search refined locally), so
-transition rows 1X and 2X (or X1 and X2) coincide there.  The other parameterizations
+family member that minimizes its own total distance (:mod:`so3_interp.lock_search`), and
+the four transitions share those lines.  The other parameterizations
 (geodesic, rotation_vector, quaternion) have a single candidate.
 """
 
@@ -14,11 +14,12 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from .euler import gimbal_family, GimbalLock, solve_euler
+from .euler import GimbalLock, solve_euler
 from .geodesic import geodesic_path, is_antipodal, relative_rotation_vector, sample_times
-from .lines import (COMBINATIONS, euler_line, GOAL_ROWS, LONG_WAY, measure_euler_lines,
-                    quaternion_line, rotation_vector_line, shared_lines, short_and_long,
-                    START_ROWS, steps, transition_boundaries, TRANSITIONS)
+from .lines import (COMBINATIONS, euler_line, measure_euler_lines, quaternion_line,
+                    rotation_vector_line, shared_lines, steps, transition_boundaries,
+                    TRANSITIONS)
+from .lock_search import locked_candidates
 from .metrics import distance, NORMS, path_length
 from .rotations import check_rotation
 from .sequences import SEQUENCES
@@ -26,11 +27,6 @@ from .validation import choice, integer
 
 PARAMETERIZATIONS = SEQUENCES + ('geodesic', 'rotation_vector', 'quaternion')
 MAX_SAMPLES = 100_000
-#: Grid points per free angle at a gimbal-locked boundary (one end / both ends), then local
-#: refinement rounds, each shrinking the search interval by REFINE_SHRINK.
-SINGULAR_GRID = (64, 16)
-REFINE_ROUNDS = 8
-REFINE_SHRINK = 3.0
 #: Totals this close (relative) are a tie, as 1A1B and 2A2B of a sequence often are: the
 #: same path, written with the other solution sets, equal up to rounding.
 TIE_TOL = 1e-9
@@ -168,50 +164,6 @@ def _line(parameterization: str, start, goal, t) -> np.ndarray:
     return quaternion_line(start, goal, t)
 
 
-def _evaluate(start, goal, sequence, extrinsic, t, geodesic, norm, lengths=False):
-    """Return steps, distances (..., N), lengths for boundaries (4, 8, ..., 3), axis 1 combos."""
-    short, long = short_and_long(start, goal)
-    long_way = LONG_WAY.reshape(LONG_WAY.shape[:1] + (1,) * (start.ndim - 3) + (3,))
-    step = np.where(long_way, long, short)
-    d, length = measure_euler_lines(np.moveaxis(start, -1, 0), np.moveaxis(step, -1, 0), t,
-                                    sequence, extrinsic, geodesic, norm, lengths)
-    return step, d, length
-
-
-def _family_boundaries(sets, rows, lock, free, third):
-    """Boundaries (4, 8, K, 3): family members for a locked end, else the fixed sets."""
-    if free:
-        return gimbal_family(lock, third)
-    return np.broadcast_to(sets[rows, None, None, :], third.shape + (3,))
-
-
-def _optimize_locked(sets, locks, sequence, extrinsic, t, geodesic, norm, lengths):
-    """Per-candidate best family members at locked ends, for one pair: start, step, d, length."""
-    free = [bool(lock.singular) for lock in locks]
-    size = SINGULAR_GRID[1] if all(free) else SINGULAR_GRID[0]
-    width = 2 * np.pi / size
-    axes = [np.arange(size) * width if f else np.zeros(1) for f in free]
-    grid = [g.ravel() for g in np.meshgrid(*axes, indexing='ij')]
-    third = [np.broadcast_to(g, (4, 8, g.size)) for g in grid]
-    local = [np.linspace(-1.0, 1.0, 7) if f else np.zeros(1) for f in free]
-    local = [g.ravel() for g in np.meshgrid(*local, indexing='ij')]
-    for round_ in range(REFINE_ROUNDS + 1):
-        bounds = [_family_boundaries(sets[e], (START_ROWS, GOAL_ROWS)[e], locks[e], free[e],
-                                     third[e]) for e in (0, 1)]
-        _, d, _ = _evaluate(bounds[0], bounds[1], sequence, extrinsic, t, geodesic, norm)
-        best = np.argmin(np.sum(d, axis=-1), axis=-1)[..., None]
-        centre = [np.take_along_axis(th, best, axis=-1) for th in third]
-        if round_ > 0:
-            width /= REFINE_SHRINK
-        third = [c + width * offsets for c, offsets in zip(centre, local)]
-    bounds = [_family_boundaries(sets[e], (START_ROWS, GOAL_ROWS)[e], locks[e], free[e],
-                                 centre[e]) for e in (0, 1)]
-    step, d, length = _evaluate(bounds[0], bounds[1], sequence, extrinsic, t, geodesic, norm,
-                                lengths)
-    return (bounds[0][..., 0, :], step[..., 0, :], d[..., 0, :],
-            length[..., 0] if lengths else None)
-
-
 def euler_candidates(start, goal, sequence: str, t, norm: str = '1', extrinsic: bool = False):
     """
     Boundary angles, steps (..., 4, 8, 3) and distances (..., 4, 8, N) of all candidates.
@@ -237,19 +189,22 @@ def _candidates(start, goal, sequence, t, norm, extrinsic, rotation_vector=None,
     a, b = transition_boundaries(sets[0], sets[1])
     step = steps(a, b)
     a = np.array(a)
-    line_start, line_step, shapes = shared_lines(a, step)
-    d, length = measure_euler_lines(line_start, line_step, t, sequence, extrinsic,
-                                    (origin, rotation_vector), norm, lengths, shapes)
-    d = d.reshape(lead + (4, 8, t.size))
-    if lengths:
-        length = length.reshape(lead + (4, 8))
     locked = np.broadcast_to(locks[0].singular | locks[1].singular, lead)
+    if locked.all():  # the lock search measures its own lines; these would go unused
+        d, length = np.empty(lead + (4, 8, t.size)), np.empty(lead + (4, 8))
+    else:
+        line_start, line_step, shapes = shared_lines(a, step)
+        d, length = measure_euler_lines(line_start, line_step, t, sequence, extrinsic,
+                                        (origin, rotation_vector), norm, lengths, shapes)
+        d = d.reshape(lead + (4, 8, t.size))
+        if lengths:
+            length = length.reshape(lead + (4, 8))
     # Without a lock, skip np.ndindex: it costs as much as a tenth of a whole comparison.
     for index in filter(locked.__getitem__, np.ndindex(*lead) if locked.any() else ()):
         pair_locks = [GimbalLock(*(np.broadcast_to(f, lead)[index] for f in lock))
                       for lock in locks]
         pair_sets = [np.broadcast_to(s, lead + (2, 3))[index] for s in sets]
-        a[index], step[index], d[index], pair_length = _optimize_locked(
+        a[index], step[index], d[index], pair_length = locked_candidates(
             pair_sets, pair_locks, sequence, extrinsic, t,
             (origin[index], rotation_vector[index]), norm, lengths)
         if lengths:

@@ -1,0 +1,432 @@
+"""
+The best member of a gimbal-locked boundary's family for each of the 8 Euler combinations.
+
+At a locked end only a + sign * c is fixed, so each candidate has a free angle there (two
+when both ends are locked), and it uses the member whose total distance D is smallest.  Its
+start angles and steps are affine in the free angles as long as no step crosses the end of
+its way's range (S: [-pi, pi]; L: [pi, 2 pi] or [-2 pi, -pi]); D is smooth on each such
+piece and jumps between them.  The search:
+
+1. scans a grid of members on a few samples (every piece, where D's basins are);
+2. refines the two best grid minima of each combination by Newton steps in a trust region
+   on the piece (D with its exact first and second derivatives in the free angles), which
+   stop exactly at the piece's end where D keeps falling towards a jump;
+3. repeats 2 on the caller's N samples when N exceeds the middle level, starting from 2.
+
+The levels' sample counts are fixed, so the search costs a bounded multiple of one
+evaluation of the 8 lines on N samples.  A locked end's solution sets 1 and 2 belong to the
+same family, and the set-2 map (a + pi, -b or pi - b, c + pi) sends a line to a line through
+the same matrices, so all four transitions share these 8 optima (:func:`locked_candidates`).
+"""
+
+from typing import List, Sequence, Tuple
+
+import numpy as np
+
+from .euler import euler_to_entries, GimbalLock, normalize_angles, TWO_PI
+from .geodesic import geodesic_entries
+from .lines import GOAL_ROWS, LONG_WAY, measure_euler_lines, short_and_long, START_ROWS
+from .rotations import from_entries, relative_angle
+from .sequences import parse_sequence
+
+#: Samples of the grid scan and of the middle level (at most N), and the grid's size per
+#: free angle (one free angle, two).
+SCAN_SAMPLES = 33
+MIDDLE_SAMPLES = 257
+GRID = (48, 16)
+#: Newton steps at the middle level and on the caller's samples.
+MIDDLE_STEPS = 8
+FINAL_STEPS = 3
+#: Grid minima per combination that are refined.
+STARTS = 2
+#: How far beside a jump of a step the scan looks (rad).
+EDGE = 1e-9
+#: Samples per block of the evaluation, to bound the memory of the derivatives.
+BLOCK = 1024
+#: Below this, sin(angle) is taken as 0 and the angle norms' derivatives as 0 (a sample
+#: where the path touches the geodesic).
+TINY = 1e-12
+
+
+class _Problem:
+    """
+    The 8 combinations' lines of one pair as affine functions of the free angles p (F,).
+
+    Start angles u(p) = u0 + U p and goal angles g(p) = g0 + G p, U and G (3, F): a locked
+    end's member is (k - sign x, middle, x), a regular end keeps its set 1.  On a piece the
+    steps are s(p) = s0 + (G - U) p and angle j moves as u_j (1 - t) + (g_j + 2 pi n_j) t.
+    """
+
+    def __init__(self, sets: Sequence[np.ndarray], locks: Sequence[GimbalLock]) -> None:
+        ends = [end for end in (0, 1) if bool(locks[end].singular)]
+        self.free = len(ends)
+        bases, slopes = [], []
+        for end in (0, 1):
+            lock = locks[end]
+            slope = np.zeros((3, self.free))
+            if end in ends:
+                bases.append(np.array([float(lock.invariant), float(lock.middle), 0.0]))
+                slope[:, ends.index(end)] = (-float(lock.sign), 0.0, 1.0)
+            else:
+                bases.append(np.asarray(sets[end][0], dtype=np.float64))
+            slopes.append(slope)
+        (self.u0, self.g0), (self.U, self.G) = bases, slopes
+        self.S = self.G - self.U
+
+    def starts(self, p: np.ndarray) -> np.ndarray:
+        """Start angles (..., 3) at the free angles p (..., F)."""
+        return self.u0 + p @ self.U.T
+
+    def wrapped_steps(self, p: np.ndarray) -> np.ndarray:
+        """Return the 8 combinations' steps (8, ..., 3) at p (..., F), by the S/L rule."""
+        short, long = short_and_long(self.starts(p), self.g0 + p @ self.G.T)
+        way = LONG_WAY.reshape((8,) + (1,) * (p.ndim - 1) + (3,))
+        return np.where(way, long, short)
+
+    def coefficients(self, t: np.ndarray) -> np.ndarray:
+        """Return d theta_j(t) / dp_f (2, F, M) of the first and last angle at the times t."""
+        return np.stack([np.outer(self.U[j], 1.0 - t) + np.outer(self.G[j], t)
+                         for j in (0, 2)])
+
+
+def _way_bounds(steps: np.ndarray, long_way: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """Return the range (lo, hi) of each step's way (S: [-pi, pi]; L: its side)."""
+    lo = np.where(long_way, np.where(steps > 0, np.pi, -TWO_PI), -np.pi)
+    hi = np.where(long_way, np.where(steps > 0, TWO_PI, -np.pi), np.pi)
+    return lo, hi
+
+
+def _operator(axis: int, left: bool) -> Tuple[np.ndarray, np.ndarray]:
+    """
+    Entries (index, sign) of [e]x R (left) or R [e]x: out[k] = sign[k] * R[index[k]].
+
+    Either product only permutes the entries of R with signs: the derivative of a factor
+    about ``axis`` at the left or right end of the product.
+    """
+    skew = np.zeros((3, 3))
+    i, j = (axis + 1) % 3, (axis + 2) % 3
+    skew[j, i], skew[i, j] = 1.0, -1.0
+    index, sign = np.zeros(9, dtype=int), np.zeros(9)
+    for r in range(3):
+        for c in range(3):
+            line = skew[r] if left else skew[:, c]
+            if line.any():
+                s = int(np.flatnonzero(line)[0])
+                index[3 * r + c] = 3 * s + c if left else 3 * r + s
+                sign[3 * r + c] = skew[r, s] if left else skew[s, c]
+    return index, sign[:, None, None]
+
+
+def _apply(operator: Tuple[np.ndarray, np.ndarray], entries: np.ndarray) -> np.ndarray:
+    index, sign = operator
+    return sign * entries[index]
+
+
+class _Measure:
+    """D, and its derivatives in p, of a pair's lines on fixed sample times."""
+
+    def __init__(self, problem: _Problem, sequence: str, extrinsic: bool, t: np.ndarray,
+                 geodesic, norm: str) -> None:
+        self.sequence, self.extrinsic, self.norm, self.t = sequence, extrinsic, norm, t
+        self.reference = geodesic_entries(*geodesic, t)
+        self.coefficients = problem.coefficients(t)
+        # theta_1 turns the left factor intrinsic, the right one extrinsic; theta_3 the other.
+        self.first = _operator('XYZ'.index(sequence[0]), not extrinsic)
+        self.last = _operator('XYZ'.index(sequence[2]), extrinsic)
+
+    def _blocks(self, starts: np.ndarray, steps: np.ndarray):
+        """Yield the lines' entries (9, P, B), the reference (9, 1, B) and the block."""
+        t = self.t
+        for low in range(0, t.size, BLOCK):
+            block = slice(low, min(low + BLOCK, t.size))
+            angles = starts[..., None] + steps[..., None] * t[block]
+            yield (euler_to_entries(list(angles), self.sequence, self.extrinsic),
+                   self.reference[:, None, block], block)
+
+    def totals(self, starts: np.ndarray, steps: np.ndarray) -> np.ndarray:
+        """D (P,) of the lines with start angles and steps (3, P)."""
+        total = np.zeros(starts.shape[1])
+        for entries, reference, _ in self._blocks(starts, steps):
+            total += np.sum(_norm(entries, reference, self.norm), axis=-1)
+        return total
+
+    def derivatives(self, starts: np.ndarray, steps: np.ndarray):
+        """D (P,), its gradient (P, F) and its Hessian (P, F, F) in the free angles."""
+        free = self.coefficients.shape[1]
+        total = np.zeros(starts.shape[1])
+        gradient = np.zeros((starts.shape[1], free))
+        hessian = np.zeros((starts.shape[1], free, free))
+        for entries, reference, block in self._blocks(starts, steps):
+            c1, c3 = self.coefficients[:, :, None, block]
+            d1, d3 = _apply(self.first, entries), _apply(self.last, entries)
+            d11, d13, d33 = (_apply(self.first, d1), _apply(self.first, d3),
+                             _apply(self.last, d3))
+            first = [c1[f] * d1 + c3[f] * d3 for f in range(free)]
+            pairs = [(f, g) for f in range(free) for g in range(f, free)]
+            second = [c1[f] * c1[g] * d11 + (c1[f] * c3[g] + c3[f] * c1[g]) * d13
+                      + c3[f] * c3[g] * d33 for f, g in pairs]
+            d, dp, dpq = _norm_derivatives(entries, reference, first, second, self.norm)
+            total += np.sum(d, axis=-1)
+            for f in range(free):
+                gradient[:, f] += np.sum(dp[f], axis=-1)
+            for (f, g), value in zip(pairs, dpq):
+                hessian[:, f, g] += np.sum(value, axis=-1)
+                if f != g:
+                    hessian[:, g, f] = hessian[:, f, g]
+        return total, gradient, hessian
+
+
+def _norm(entries: np.ndarray, reference: np.ndarray, norm: str) -> np.ndarray:
+    """Return d = ||R - G|| of entry-first matrices (9, ...)."""
+    if norm in ('angle', '2'):
+        angle = relative_angle(from_entries(reference), from_entries(entries))
+        return angle if norm == 'angle' else 2.0 * np.sin(0.5 * angle)
+    diff = entries - reference
+    if norm == 'fro':
+        return np.sqrt(np.sum(diff * diff, axis=0))
+    return np.max(_sums(diff, norm), axis=0)
+
+
+def _sums(diff: np.ndarray, norm: str) -> np.ndarray:
+    """Column ('1') or row ('inf') sums of |R - G|, (3, ...)."""
+    return np.abs(diff).reshape((3, 3) + diff.shape[1:]).sum(axis=0 if norm == '1' else 1)
+
+
+def _norm_derivatives(entries: np.ndarray, reference: np.ndarray, first: List[np.ndarray],
+                      second: List[np.ndarray], norm: str):
+    """d, its derivatives dp (F of them) and dpq (pairs f <= g) from those of the entries."""
+    diff = entries - reference
+    if norm in ('1', 'inf'):
+        # Where no entry changes sign the largest sum is linear in R: weights +-1 or 0.
+        sums = _sums(diff, norm)
+        pick = np.arange(3).reshape((3,) + (1,) * (sums.ndim - 1)) == np.argmax(sums, axis=0)
+        chosen = pick[None] if norm == '1' else pick[:, None]
+        weights = (np.sign(diff).reshape((3, 3) + diff.shape[1:]) * chosen).reshape(diff.shape)
+        return (np.max(sums, axis=0), [np.sum(weights * e, axis=0) for e in first],
+                [np.sum(weights * e, axis=0) for e in second])
+    free = len(first)
+    pairs = [(f, g) for f in range(free) for g in range(f, free)]
+    if norm == 'fro':
+        d = np.sqrt(np.sum(diff * diff, axis=0))
+        inverse = np.where(d > TINY, 1.0 / np.maximum(d, TINY), 0.0)
+        dp = [np.sum(diff * e, axis=0) * inverse for e in first]
+        dpq = [(np.sum(first[f] * first[g] + diff * e, axis=0) - dp[f] * dp[g]) * inverse
+               for (f, g), e in zip(pairs, second)]
+        return d, dp, dpq
+    angle = relative_angle(from_entries(reference), from_entries(entries))
+    sin, cos = np.sin(angle), np.cos(angle)
+    inverse = np.where(sin > TINY, 1.0 / np.maximum(sin, TINY), 0.0)
+    # cos(angle) = (<G, R> - 1) / 2, so angle' = -<G, R'> / (2 sin(angle)).
+    ap = [-0.5 * np.sum(reference * e, axis=0) * inverse for e in first]
+    apq = [-(0.5 * np.sum(reference * e, axis=0) + cos * ap[f] * ap[g]) * inverse
+           for (f, g), e in zip(pairs, second)]
+    if norm == 'angle':
+        return angle, ap, apq
+    half_sin, half_cos = np.sin(0.5 * angle), np.cos(0.5 * angle)
+    return (2.0 * half_sin, [half_cos * a for a in ap],
+            [half_cos * a - 0.5 * half_sin * ap[f] * ap[g] for (f, g), a in zip(pairs, apq)])
+
+
+def _level(t: np.ndarray, samples: int) -> np.ndarray:
+    """Return a search level's times: t itself, or ``samples`` spread over [0, 1]."""
+    return t if t.size <= samples else np.linspace(0.0, 1.0, samples)
+
+
+def _edges(problem: _Problem, axis: np.ndarray) -> np.ndarray:
+    """
+    Free angles (K, F) just beside each piece's end, where a step's way jumps.
+
+    A step of an S way jumps where the difference of its angles is pi, one of an L way
+    also where it is 0.  A narrow piece, or D falling towards such a jump, holds no grid
+    point, so the scan adds the points EDGE away from the jump on both sides (along the
+    jump's line for two free angles, at the grid's values of the other angle).
+    """
+    raw = problem.g0 - problem.u0
+    points = []
+    for j in (0, 2):
+        slope = problem.S[j]
+        f = int(np.argmax(np.abs(slope)))
+        if slope[f] == 0.0:
+            continue
+        others = np.meshgrid(*([axis] * (problem.free - 1)), indexing='ij')
+        others = [o.ravel() for o in others] if others else []
+        for jump in (0.0, np.pi):
+            for side in (-EDGE, EDGE):
+                rest = sum(slope[g] * o for g, o in zip(
+                    [g for g in range(problem.free) if g != f], others)) if others else 0.0
+                value = (jump + side - raw[j] - rest) / slope[f]
+                columns = list(others)
+                columns.insert(f, np.broadcast_to(value, axis.shape if others else ()))
+                points.append(np.stack(np.broadcast_arrays(*columns), axis=-1).reshape(-1,
+                              problem.free))
+    return np.mod(np.concatenate(points), TWO_PI)
+
+
+def _scan(problem: _Problem, measure: _Measure):
+    """Return starting points: free angles (8, STARTS, F) and steps (8, STARTS, 3)."""
+    free = problem.free
+    size = GRID[free - 1]
+    axis = np.arange(size) * (TWO_PI / size)
+    grid = np.stack(np.meshgrid(*([axis] * free), indexing='ij'), axis=-1).reshape(-1, free)
+    points = np.concatenate([grid, _edges(problem, axis)])
+    steps = problem.wrapped_steps(points)
+    starts = np.broadcast_to(problem.starts(points), steps.shape)
+    totals = measure.totals(starts.reshape(-1, 3).T, steps.reshape(-1, 3).T).reshape(8, -1)
+    # A grid minimum is no higher than its neighbours along each free angle (a torus); the
+    # points beside the jumps all compete.
+    on_grid = totals[:, :grid.shape[0]].reshape((8,) + (size,) * free)
+    minimum = np.ones(on_grid.shape, dtype=bool)
+    for dim in range(1, free + 1):
+        for shift in (1, -1):
+            minimum &= on_grid <= np.roll(on_grid, shift, axis=dim)
+    score = np.concatenate([np.where(minimum, on_grid, np.inf).reshape(8, -1),
+                            totals[:, grid.shape[0]:]], axis=1)
+    pick = np.argsort(score, axis=1, kind='stable')[:, :STARTS]
+    return points[pick], np.take_along_axis(steps, pick[..., None], axis=1)
+
+
+def _newton_step(gradient: np.ndarray, hessian: np.ndarray, radius: np.ndarray) -> np.ndarray:
+    """
+    Return Newton's step (P, F), at most ``radius`` long.
+
+    Where the Hessian is not positive definite, the steepest descent of that length.
+    """
+    free = gradient.shape[1]
+    if free == 1:
+        curvature = hessian[:, 0, 0]
+        convex = curvature > 0
+        newton = -gradient[:, 0] / np.where(convex, curvature, 1.0)
+        step = np.where(convex, newton, -np.sign(gradient[:, 0]) * radius)
+        return np.clip(step, -radius, radius)[:, None]
+    det = np.linalg.det(hessian)
+    convex = (det > 0) & (hessian[:, 0, 0] > 0)
+    safe = np.where(convex[:, None, None], hessian, np.eye(free))
+    newton = -np.linalg.solve(safe, gradient[..., None])[..., 0]
+    norm = np.linalg.norm(gradient, axis=1, keepdims=True)
+    descent = -gradient / np.maximum(norm, TINY) * radius[:, None]
+    step = np.where(convex[:, None], newton, descent)
+    length = np.linalg.norm(step, axis=1)
+    return step * np.minimum(1.0, radius / np.maximum(length, TINY))[:, None]
+
+
+def _feasible(delta: np.ndarray, steps: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+              slope: np.ndarray) -> np.ndarray:
+    """
+    Shorten ``delta`` (P, F) so that the steps stay in their ways' ranges [lo, hi].
+
+    A step already at the end of its range that delta pushes further pins delta to that
+    end: with two free angles delta then slides along it.
+    """
+    for _ in range(slope.shape[1]):
+        change = delta @ slope.T
+        room = np.where(change > 0, hi - steps, np.where(change < 0, lo - steps, np.inf))
+        ratio = np.where(change != 0, room / np.where(change != 0, change, 1.0), np.inf)
+        ratio = np.maximum(ratio, 0.0)
+        blocked = np.argmin(ratio, axis=1)
+        fraction = np.minimum(1.0, ratio[np.arange(len(ratio)), blocked])
+        if slope.shape[1] == 1:
+            return delta * fraction[:, None]
+        # Pinned to a range's end: keep only delta's part along that end (2 free angles).
+        row = slope[blocked]
+        pinned = fraction <= 0.0
+        along = delta - (np.sum(row * delta, axis=1) / np.maximum(
+            np.sum(row * row, axis=1), TINY))[:, None] * row
+        delta = np.where(pinned[:, None], along, delta)
+        if not pinned.any():
+            return delta * fraction[:, None]
+    return delta * fraction[:, None]
+
+
+def _refine(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
+            bounds, radius: np.ndarray, count: int):
+    """
+    Newton steps in a trust region on each point's piece; return p, steps, D and radius.
+
+    ``count`` steps each cost one evaluation with derivatives; the last point is only
+    measured.  A step that does not lower D is undone and the region shrinks.
+    """
+    lo, hi = bounds
+    total, gradient, hessian = measure.derivatives(problem.starts(p).T, steps.T)
+    for round_ in range(count):
+        delta = _feasible(_newton_step(gradient, hessian, radius), steps, lo, hi, problem.S)
+        trial_p = p + delta
+        trial_steps = np.clip(steps + delta @ problem.S.T, lo, hi)
+        if round_ == count - 1:
+            trial = measure.totals(problem.starts(trial_p).T, trial_steps.T), None, None
+        else:
+            trial = measure.derivatives(problem.starts(trial_p).T, trial_steps.T)
+        better = trial[0] < total
+        length = np.linalg.norm(delta, axis=1)
+        radius = np.where(better, np.maximum(radius, 2.0 * length), 0.25 * length + TINY)
+        p = np.where(better[:, None], trial_p, p)
+        steps = np.where(better[:, None], trial_steps, steps)
+        total = np.where(better, trial[0], total)
+        if trial[1] is not None:
+            gradient = np.where(better[:, None], trial[1], gradient)
+            hessian = np.where(better[:, None, None], trial[2], hessian)
+    return p, steps, total, radius
+
+
+def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence: str,
+               extrinsic: bool, t: np.ndarray, geodesic, norm: str):
+    """
+    Start angles and steps (8, 3), in COMBINATIONS order, of the best lines of one pair.
+
+    ``sets`` are the ends' solution sets (2, 3), ``locks`` their GimbalLock (one at least
+    singular), ``geodesic`` the start matrix and rotation vector of the reference.  A
+    regular end keeps its set 1; a locked end moves over its family.
+    """
+    problem = _Problem(sets, locks)
+    scan = _Measure(problem, sequence, extrinsic, _level(t, SCAN_SAMPLES), geodesic, norm)
+    p, steps = _scan(problem, scan)
+    free = problem.free
+    p, steps = p.reshape(-1, free), steps.reshape(-1, 3)
+    long_way = np.repeat(LONG_WAY, STARTS, axis=0)
+    bounds = _way_bounds(steps, long_way)
+    radius = np.full(len(p), TWO_PI / GRID[free - 1])
+    middle = _level(t, MIDDLE_SAMPLES)
+    p, steps, total, radius = _refine(problem, _Measure(problem, sequence, extrinsic, middle,
+                                                        geodesic, norm),
+                                      p, steps, bounds, radius, MIDDLE_STEPS)
+    # The better refined start of each combination goes on.
+    best = np.argmin(total.reshape(8, STARTS), axis=1) + STARTS * np.arange(8)
+    p, steps, radius = p[best], steps[best], radius[best]
+    if middle is not t:
+        bounds = tuple(bound[best] for bound in bounds)
+        p, steps, _, _ = _refine(problem, _Measure(problem, sequence, extrinsic, t, geodesic,
+                                                   norm),
+                                 p, steps, bounds, radius, FINAL_STEPS)
+    return normalize_angles(problem.starts(p)), steps
+
+
+def _set_two(starts: np.ndarray, steps: np.ndarray, proper: bool):
+    """Write the same lines from the other solution sets: (a + pi, m - b, c + pi)."""
+    mirror = 0.0 if proper else np.pi
+    other = np.stack([starts[:, 0] + np.pi, mirror - starts[:, 1], starts[:, 2] + np.pi], -1)
+    return normalize_angles(other), steps * np.array([1.0, -1.0, 1.0])
+
+
+def locked_candidates(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence: str,
+                      extrinsic: bool, t: np.ndarray, geodesic, norm: str,
+                      lengths: bool = False):
+    """
+    Start angles, steps (4, 8, 3), distances (4, 8, N) and lengths (4, 8) or None.
+
+    The 32 candidates of one pair with a locked end, in table order: the 8 best lines
+    (:func:`best_lines`) stand for every transition.  Where the other end is regular, the
+    transitions to its set 2 get the same lines written through the set-2 map.
+    """
+    starts, steps = best_lines(sets, locks, sequence, extrinsic, t, geodesic, norm)
+    d, length = measure_euler_lines(starts.T, steps.T, t, sequence, extrinsic, geodesic, norm,
+                                    lengths)
+    regular = [end for end in (0, 1) if not bool(locks[end].singular)]
+    rows = np.zeros(4, dtype=bool)
+    if regular:
+        rows = (GOAL_ROWS if regular[0] == 1 else START_ROWS) == 1
+    proper = parse_sequence(sequence).proper
+    other_starts, other_steps = _set_two(starts, steps, proper)
+    a = np.where(rows[:, None, None], other_starts, starts)
+    step = np.where(rows[:, None, None], other_steps, steps)
+    d = np.broadcast_to(d, (4,) + d.shape).copy()
+    length = np.broadcast_to(length, (4, 8)).copy() if lengths else None
+    return a, step, d, length
