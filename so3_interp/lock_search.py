@@ -11,12 +11,13 @@ piece and jumps between them.  The search:
 2. refines the two best grid minima of each combination by Newton steps in a trust region
    on the piece (D with its exact first and second derivatives in the free angles), which
    stop exactly at the piece's end where D keeps falling towards a jump;
-3. repeats 2 on the caller's N samples when N exceeds the middle level, starting from 2.
+3. repeats 2 for the better of the two on more samples (:data:`LEVELS`).
 
-The levels' sample counts are fixed, so the search costs a bounded multiple of one
-evaluation of the 8 lines on N samples.  A locked end's solution sets 1 and 2 belong to the
-same family, and the set-2 map (a + pi, -b or pi - b, c + pi) sends a line to a line through
-the same matrices, so all four transitions share these 8 optima (:func:`locked_candidates`).
+The levels' sample counts are capped, so beyond them the search costs the same at any N;
+only the 8 chosen lines are measured on the N samples.  A locked end's solution sets 1 and 2
+belong to the same family, and the set-2 map (a + pi, -b or pi - b, c + pi) sends a line to
+a line through the same matrices, so all four transitions share these 8 optima
+(:func:`locked_candidates`).
 """
 
 from typing import List, Sequence, Tuple
@@ -29,16 +30,20 @@ from .lines import GOAL_ROWS, LONG_WAY, measure_euler_lines, short_and_long, STA
 from .rotations import from_entries, relative_angle
 from .sequences import parse_sequence
 
-#: Samples of the grid scan and of the middle level (at most N), and the grid's size per
-#: free angle (one free angle, two).
-SCAN_SAMPLES = 33
-MIDDLE_SAMPLES = 257
-GRID = (48, 16)
-#: Newton steps at the middle level and on the caller's samples.
-MIDDLE_STEPS = 8
-FINAL_STEPS = 3
+#: Samples of the grid scan (one free angle, two; at most N) and the grid's size per free
+#: angle.
+SCAN_SAMPLES = (33, 17)
+GRID = (64, 16)
 #: Grid minima per combination that are refined.
 STARTS = 2
+#: The refinement's levels: samples (at most N) and Newton steps.  The first refines the
+#: STARTS points, the second the better one of each combination.  On more than the last
+#: level's samples the optimum moves by about 1e-4 rad at most (the sum over t_i tends to
+#: an integral), which changes D by far less than 1e-6 relative, so no level uses N itself.
+LEVELS = ((129, 6), (1025, 4))
+#: How far the optimum of a level may lie from that of the level before (rad): with N
+#: samples the sum over t_i moves it by O(1 / N^2), seen up to 0.02 from 64 samples.
+SHIFT = 0.05
 #: How far beside a jump of a step the scan looks (rad).
 EDGE = 1e-9
 #: Samples per block of the evaluation, to bound the memory of the derivatives.
@@ -150,29 +155,44 @@ class _Measure:
             total += np.sum(_norm(entries, reference, self.norm), axis=-1)
         return total
 
-    def derivatives(self, starts: np.ndarray, steps: np.ndarray):
-        """D (P,), its gradient (P, F) and its Hessian (P, F, F) in the free angles."""
+    def _terms(self, starts: np.ndarray, steps: np.ndarray, hessian: bool):
+        """Yield per block d (P, B), its derivatives dp and, if asked, dpq (pairs f <= g)."""
         free = self.coefficients.shape[1]
-        total = np.zeros(starts.shape[1])
-        gradient = np.zeros((starts.shape[1], free))
-        hessian = np.zeros((starts.shape[1], free, free))
+        pairs = [(f, g) for f in range(free) for g in range(f, free)] if hessian else []
         for entries, reference, block in self._blocks(starts, steps):
             c1, c3 = self.coefficients[:, :, None, block]
             d1, d3 = _apply(self.first, entries), _apply(self.last, entries)
-            d11, d13, d33 = (_apply(self.first, d1), _apply(self.first, d3),
-                             _apply(self.last, d3))
             first = [c1[f] * d1 + c3[f] * d3 for f in range(free)]
-            pairs = [(f, g) for f in range(free) for g in range(f, free)]
-            second = [c1[f] * c1[g] * d11 + (c1[f] * c3[g] + c3[f] * c1[g]) * d13
-                      + c3[f] * c3[g] * d33 for f, g in pairs]
-            d, dp, dpq = _norm_derivatives(entries, reference, first, second, self.norm)
+            second = []
+            if pairs:
+                d11, d13, d33 = (_apply(self.first, d1), _apply(self.first, d3),
+                                 _apply(self.last, d3))
+                second = [c1[f] * c1[g] * d11 + (c1[f] * c3[g] + c3[f] * c1[g]) * d13
+                          + c3[f] * c3[g] * d33 for f, g in pairs]
+            yield _norm_derivatives(entries, reference, first, second, self.norm)
+
+    def slopes(self, starts: np.ndarray, steps: np.ndarray):
+        """D (P,) and its gradient (P, F) in the free angles."""
+        total = np.zeros(starts.shape[1])
+        gradient = np.zeros((starts.shape[1], self.coefficients.shape[1]))
+        for d, dp, _ in self._terms(starts, steps, hessian=False):
             total += np.sum(d, axis=-1)
-            for f in range(free):
-                gradient[:, f] += np.sum(dp[f], axis=-1)
+            gradient += np.stack([np.sum(x, axis=-1) for x in dp], axis=-1)
+        return total, gradient
+
+    def derivatives(self, starts: np.ndarray, steps: np.ndarray):
+        """D (P,), its gradient (P, F) and its Hessian (P, F, F) in the free angles."""
+        free = self.coefficients.shape[1]
+        pairs = [(f, g) for f in range(free) for g in range(f, free)]
+        total = np.zeros(starts.shape[1])
+        gradient = np.zeros((starts.shape[1], free))
+        hessian = np.zeros((starts.shape[1], free, free))
+        for d, dp, dpq in self._terms(starts, steps, hessian=True):
+            total += np.sum(d, axis=-1)
+            gradient += np.stack([np.sum(x, axis=-1) for x in dp], axis=-1)
             for (f, g), value in zip(pairs, dpq):
                 hessian[:, f, g] += np.sum(value, axis=-1)
-                if f != g:
-                    hessian[:, g, f] = hessian[:, f, g]
+                hessian[:, g, f] = hessian[:, f, g]
         return total, gradient, hessian
 
 
@@ -367,6 +387,69 @@ def _refine(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarr
     return p, steps, total, radius
 
 
+def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
+             bounds, radius: np.ndarray, count: int):
+    """
+    One free angle: close in on a sign change of D' from each point; return as _refine.
+
+    Where D falls towards the end of the piece the end is the answer, exactly.  Otherwise
+    [a, b] holds D'(a) < 0 < D'(b), and each round measures two points in it: the root of
+    D' interpolated linearly (exact for a parabola), the crossing of the tangents at a
+    and b (exact for a V, which the norms 1 and inf give near the geodesic), and its
+    midpoint.
+    """
+    lo, hi = bounds
+    slope = problem.S[:, 0]
+    moves = slope != 0.0
+    ends = [(bound[:, moves] - steps[:, moves]) / slope[moves] for bound in (lo, hi)]
+    back = np.max(np.minimum(*ends), axis=1)  # offsets of the piece's ends from p
+    ahead = np.min(np.maximum(*ends), axis=1)
+    x0 = p[:, 0]
+
+    def at(x):
+        """D and D' at the points x (P,), with their steps."""
+        trial = np.clip(steps + (x - x0)[:, None] * slope, lo, hi)
+        total, gradient = measure.slopes(problem.starts(x[:, None]).T, trial.T)
+        return total, gradient[:, 0]
+
+    d0, g0 = at(x0)
+    forward = g0 < 0
+    reach = np.where(forward, np.minimum(ahead, 2.0 * radius), np.maximum(back, -2.0 * radius))
+    far = x0 + reach
+    d1, g1 = at(far)
+    piece_end = np.where(forward, reach >= ahead, reach <= back)
+    a = np.where(forward, x0, far)
+    b = np.where(forward, far, x0)
+    da, db = np.where(forward, d0, d1), np.where(forward, d1, d0)
+    ga, gb = np.where(forward, g0, g1), np.where(forward, g1, g0)
+    best_x = np.where(d1 < d0, far, x0)
+    best_d = np.minimum(d0, d1)
+    # Still falling at the piece's end: that end is the optimum.  Falling at the window's
+    # end: the next round looks on to the piece's end.
+    open_ = np.where(forward, g1 < 0, g1 > 0) & ~piece_end
+    for _ in range(count):
+        width = b - a
+        secant = a - ga * width / np.where(gb > ga, gb - ga, 1.0)
+        tangent = (db - da + ga * a - gb * b) / np.where(ga < gb, ga - gb, -1.0)
+        # The midpoint at least halves [a, b] whatever the models make of it.
+        inner = [np.clip(x, a + 1e-3 * width, b - 1e-3 * width)
+                 for x in (secant, tangent, a + 0.5 * width)]
+        inner[1] = np.where(open_, x0 + np.where(forward, ahead, back), inner[1])
+        inner[0] = np.where(open_, 0.5 * (inner[1] + far), inner[0])
+        values = [at(x) for x in inner]
+        for x, (d, g) in zip(inner, values):
+            better = d < best_d
+            best_x, best_d = np.where(better, x, best_x), np.minimum(d, best_d)
+            left = g < 0
+            a, da, ga = np.where(left & (x > a), x, a), np.where(left & (x > a), d, da), \
+                np.where(left & (x > a), g, ga)
+            right = ~left & (x < b)
+            b, db, gb = np.where(right, x, b), np.where(right, d, db), np.where(right, g, gb)
+        open_ = np.zeros_like(open_)
+    best_steps = np.clip(steps + (best_x - x0)[:, None] * slope, lo, hi)
+    return best_x[:, None], best_steps, best_d, np.abs(b - a) + TINY
+
+
 def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence: str,
                extrinsic: bool, t: np.ndarray, geodesic, norm: str):
     """
@@ -377,26 +460,31 @@ def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence
     regular end keeps its set 1; a locked end moves over its family.
     """
     problem = _Problem(sets, locks)
-    scan = _Measure(problem, sequence, extrinsic, _level(t, SCAN_SAMPLES), geodesic, norm)
-    p, steps = _scan(problem, scan)
     free = problem.free
+
+    def measure(samples: int) -> _Measure:
+        return _Measure(problem, sequence, extrinsic, _level(t, samples), geodesic, norm)
+
+    p, steps = _scan(problem, measure(SCAN_SAMPLES[free - 1]))
     p, steps = p.reshape(-1, free), steps.reshape(-1, 3)
-    long_way = np.repeat(LONG_WAY, STARTS, axis=0)
-    bounds = _way_bounds(steps, long_way)
+    bounds = _way_bounds(steps, np.repeat(LONG_WAY, STARTS, axis=0))
     radius = np.full(len(p), TWO_PI / GRID[free - 1])
-    middle = _level(t, MIDDLE_SAMPLES)
-    p, steps, total, radius = _refine(problem, _Measure(problem, sequence, extrinsic, middle,
-                                                        geodesic, norm),
-                                      p, steps, bounds, radius, MIDDLE_STEPS)
-    # The better refined start of each combination goes on.
-    best = np.argmin(total.reshape(8, STARTS), axis=1) + STARTS * np.arange(8)
-    p, steps, radius = p[best], steps[best], radius[best]
-    if middle is not t:
-        bounds = tuple(bound[best] for bound in bounds)
-        p, steps, _, _ = _refine(problem, _Measure(problem, sequence, extrinsic, t, geodesic,
-                                                   norm),
-                                 p, steps, bounds, radius, FINAL_STEPS)
-    return normalize_angles(problem.starts(p)), steps
+    refine = _bracket if free == 1 else _refine
+    previous, total = None, None
+    for samples, count in LEVELS:
+        level = measure(samples)
+        if previous is not None:
+            if level.t.size == previous:
+                break
+            # The better refined start of each combination goes on.
+            best = np.argmin(total.reshape(8, -1), axis=1) + np.arange(8) * (len(p) // 8)
+            p, steps = p[best], steps[best]
+            radius = np.full(len(p), SHIFT)
+            bounds = tuple(bound[best] for bound in bounds)
+        p, steps, total, radius = refine(problem, level, p, steps, bounds, radius, count)
+        previous = level.t.size
+    best = np.argmin(total.reshape(8, -1), axis=1) + np.arange(8) * (len(p) // 8)
+    return normalize_angles(problem.starts(p[best])), steps[best]
 
 
 def _set_two(starts: np.ndarray, steps: np.ndarray, proper: bool):
