@@ -8,6 +8,8 @@ Benchmarks of the so3_interp core against what a user would pick instead, in one
 3. ``compare`` for N = 10^2 ... 10^5: time and tracemalloc peak per sample.
 4. One planner request as the node makes it (N = 100): median latency, and the cost of its
    rates and timing as a ratio to the plan without them.
+5. ``plan`` with gimbal-locked boundaries for the 12 sequences, N = 10^2 ... 10^5: time and
+   tracemalloc peak against the same sequence's regular plan.
 
 Every time is the median over interleaved repeats, so a baseline and the core share the
 machine's load.  ``--quick`` runs tiny sizes in a few seconds (a smoke test for CI);
@@ -39,11 +41,15 @@ import scipy  # noqa: E402
 from scipy.spatial.transform import Rotation, Slerp  # noqa: E402
 
 import so3_interp  # noqa: E402, I100
-from so3_interp import compare, euler_to_matrix, plan, PlanRequest, SEQUENCES  # noqa: E402
+from so3_interp import (compare, euler_to_matrix, plan, PlanRequest,  # noqa: E402
+                        quaternion_from_matrix, SEQUENCES)
 from so3_interp.rates import candidate_rates  # noqa: E402
 from so3_interp.timing import time_path  # noqa: E402
 
 THESIS = ('ZYZ', (30.0, 50.0, 70.0), (70.0, 150.0, 80.0))
+#: Unit quaternions (x, y, z, w), as a ROS pose carries them: regular for every sequence.
+REGULAR = tuple(tuple(q / np.linalg.norm(q)) for q in (np.array([0.1, 0.2, 0.3, 0.9]),
+                                                       np.array([0.3, -0.2, 0.4, 0.8])))
 #: Which solution sets (start, goal) the 4 transitions join, and the S/L way of each angle in
 #: the 8 combinations, in so3_interp's table order (TRANSITIONS x COMBINATIONS).
 TRANSITION_SETS = ((0, 0), (0, 1), (1, 0), (1, 1))
@@ -304,9 +310,7 @@ def bench_scaling(quick: bool) -> str:
 
 
 def bench_planner(quick: bool) -> str:
-    # Unit quaternions (x, y, z, w), as a ROS pose carries them.
-    start, goal = (tuple(q / np.linalg.norm(q)) for q in (np.array([0.1, 0.2, 0.3, 0.9]),
-                                                          np.array([0.3, -0.2, 0.4, 0.8])))
+    start, goal = REGULAR
     timed = {'timing': 'quintic', 'max_angular_velocity': 1.0}
     requests = [
         ('node default (geodesic)', PlanRequest(start, goal)),
@@ -337,6 +341,63 @@ def bench_planner(quick: bool) -> str:
             ' so3_interp.rates.candidate_rates, timed alone; the ratio is plan / (plan - it).')
 
 
+def locked_requests(sequence: str, samples: int):
+    """
+    Return the regular, start-locked and both-locked plan requests for one sequence.
+
+    ABA: the identity start, and for both ends a goal turned 70 degrees about the first
+    axis; ABC: boundaries with the middle angle at +90 and -90 degrees.
+    """
+    if sequence[0] == sequence[2]:
+        half = math.radians(35.0)
+        axis = np.eye(3)['XYZ'.index(sequence[0])]
+        locked = [(0.0, 0.0, 0.0, 1.0), tuple(np.append(math.sin(half) * axis, math.cos(half)))]
+    else:
+        locked = [tuple(quaternion_from_matrix(euler_to_matrix(angles, sequence)))
+                  for angles in ([0.3, 0.5 * np.pi, 0.5], [1.2, -0.5 * np.pi, -0.4])]
+    pairs = [REGULAR, (locked[0], REGULAR[1]), tuple(locked)]
+    requests = [PlanRequest(start, goal, sequence, samples=samples) for start, goal in pairs]
+    for request, singular in zip(requests, (('false', 'false'), ('true', 'false'),
+                                            ('true', 'true'))):
+        report = dict(plan(request).report)
+        assert (report['start_singular'], report['goal_singular']) == singular, \
+            (sequence, request, report)
+    return requests
+
+
+def bench_locked(quick: bool) -> str:
+    sequences = ('ZYZ', 'XZX', 'ZYX') if quick else SEQUENCES
+    rows = []
+    worst = [0.0] * 4  # time and memory ratios, one end locked and both
+    for samples in ((100, 1000) if quick else (100, 1000, 10_000, 100_000)):
+        for sequence in sequences:
+            requests = locked_requests(sequence, samples)
+            runs = [functools.partial(plan, request) for request in requests]
+            repeats = 3 if quick or samples < 100_000 else 1
+            seconds = median_times(runs, repeats=repeats, budget=0.02 if quick else 0.2)
+            peaks = [peak_bytes(run) for run in runs]
+            ratios = [seconds[1] / seconds[0], seconds[2] / seconds[0],
+                      peaks[1] / peaks[0], peaks[2] / peaks[0]]
+            worst = [max(w, r) for w, r in zip(worst, ratios)]
+            met = ratios[0] <= 2 and ratios[2] <= 2 and ratios[1] <= 3 and ratios[3] <= 3
+            rows.append([sequence, f'{samples:,}'] + [f'{s * 1e3:.2f}' for s in seconds]
+                        + [f'{r:.2f}' for r in ratios[:2]]
+                        + [f'{p / 2 ** 20:.2f}' for p in peaks]
+                        + [f'{r:.2f}' for r in ratios[2:]] + [verdict(met)])
+    summary = (f'Worst ratios: time {worst[0]:.2f} (one end locked, target <= 2) and'
+               f' {worst[1]:.2f} (both, <= 3); memory {worst[2]:.2f} (<= 2) and'
+               f' {worst[3]:.2f} (<= 3): {verdict(worst[0] <= 2 and worst[2] <= 2)} /'
+               f' {verdict(worst[1] <= 3 and worst[3] <= 3)}.')
+    return ('### 5. gimbal-locked boundaries, planner.plan against the regular plan\n\n'
+            + table(['sequence', 'N', 'regular ms', 'start locked ms', 'both locked ms',
+                     'time start / regular', 'time both / regular', 'regular MB',
+                     'start locked MB', 'both locked MB', 'memory start / regular',
+                     'memory both / regular', 'targets <= 2, <= 3'], rows)
+            + '\n\n' + summary + ' Locked: ABA the identity start (both: to 70 degrees'
+            " about the first axis), ABC middle angles of +-90 degrees; regular: item 4's"
+            " pair (REGULAR). Peak: tracemalloc's during one call.")
+
+
 def profile_compare() -> str:
     """Profile item 1's compare: the functions with the most time of their own."""
     start, goal = thesis_boundaries()
@@ -360,7 +421,7 @@ def main(argv=None) -> int:
                                         if args.quick else ''))
     print()
     print(machine())
-    for bench in (bench_compare, bench_euler, bench_scaling, bench_planner):
+    for bench in (bench_compare, bench_euler, bench_scaling, bench_planner, bench_locked):
         print()
         print(bench(args.quick), flush=True)
     if args.profile:
