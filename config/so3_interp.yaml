@@ -16,3 +16,4 @@
     stream: realtime            # ~/orientation, ~/angular_velocity: realtime, burst, off
     frame_id: map               # used when a request's header has none
     joint_name: orientation     # the one joint of ~/trajectory
+    lock_tolerance: 1.0e-06     # rad: Euler boundaries this near gimbal lock count as locked

@@ -21,6 +21,7 @@ from .cli_args import (add_boundaries, boundary, check_output, euler_sequence, P
 from .compare import compare, MAX_SAMPLES, PARAMETERIZATIONS
 from .lines import COMBINATIONS, TRANSITIONS
 from .metrics import NORMS
+from .near_lock import LOCK_TOLERANCE, MAX_LOCK_TOLERANCE
 from .planner import plan, PlanRequest
 from .quaternions import quaternion_from_matrix
 from .sequences import SEQUENCES
@@ -105,12 +106,21 @@ def _ends(args: argparse.Namespace, sequence: Optional[str], why: str):
     return matrices, kinds
 
 
+def _lock_tolerance_of(args: argparse.Namespace) -> float:
+    value = args.lock_tolerance
+    if not 0.0 <= value <= MAX_LOCK_TOLERANCE:  # NaN too
+        raise ValueError(f'--lock-tolerance must be radians in [0, {MAX_LOCK_TOLERANCE:g}],'
+                         f' got {value:g}')
+    return value
+
+
 def run_compare(args: argparse.Namespace) -> str:
     """Compare all 32 candidates of --sequence; return the text to print."""
     samples = _samples(args)
     _prepare_plot(args)
     (start, goal), kinds = _ends(args, args.sequence, 'name their sequence with --sequence')
-    comparison = compare(start, goal, args.sequence, samples, args.norm)
+    comparison = compare(start, goal, args.sequence, samples, args.norm,
+                         lock_tolerance=_lock_tolerance_of(args))
     alternatives = {name: compare(start, goal, name, samples, args.norm).best.total
                     for name in ('rotation_vector', 'quaternion')}
     document = cli_format.comparison_document(comparison, kinds, alternatives, args.degrees)
@@ -148,7 +158,7 @@ def run_path(args: argparse.Namespace) -> str:
         parameterization=args.parameterization, combination=args.combination,
         transition=args.transition, samples=samples, norm=args.norm, timing=args.timing,
         duration=args.duration, max_angular_velocity=limits[0],
-        max_angular_acceleration=limits[1]))
+        max_angular_acceleration=limits[1], lock_tolerance=_lock_tolerance_of(args)))
     if not result.ok:
         raise ValueError(result.message)
     candidate = result.comparison.select(args.transition, args.combination)
@@ -192,6 +202,13 @@ def _common(parser: argparse.ArgumentParser, plot: bool) -> None:
                         help='write to FILE instead of stdout (whole or not at all)')
 
 
+def _lock_tolerance(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument('--lock-tolerance', type=float, default=LOCK_TOLERANCE, metavar='RAD',
+                        help='an Euler boundary this close to gimbal lock (radians, also with'
+                        ' --degrees) is handled as locked, moved onto the lock by at most'
+                        f' that much; 0 to {MAX_LOCK_TOLERANCE:g}, default {LOCK_TOLERANCE:g}')
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the parser of all commands; each sets ``run`` to its function."""
     parser = Parser(prog=PROG, allow_abbrev=False, description=__doc__.strip().split('\n')[0])
@@ -206,6 +223,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_boundaries(sub, 'of --sequence')
     sub.add_argument('--degrees', action='store_true', help=DEGREES_HELP)
     sub.add_argument('--json', action='store_true', help='print one JSON object')
+    _lock_tolerance(sub)
     _common(sub, plot=True)
     sub.set_defaults(run=run_compare)
 
@@ -228,6 +246,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_argument('--degrees', action='store_true', help=PATH_DEGREES_HELP)
     sub.add_argument('--format', choices=('csv', 'json'), default='csv',
                      help='csv (a header row, then one row per sample) or json; default csv')
+    _lock_tolerance(sub)
     sub.add_argument('--timing', choices=PROFILES, default='linear', help=TIMING_HELP)
     sub.add_argument('--duration', type=float, default=1.0, metavar='T',
                      help='seconds from the first to the last sample; with a limit, the'

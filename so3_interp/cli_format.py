@@ -54,7 +54,8 @@ def _end(comparison: Comparison, end: str, kind: str, degrees: bool) -> dict:
             'quaternion': quaternion_from_matrix(matrix).tolist(),
             'sets': {f'{i + 1}{letter}': sets[i].tolist() for i in range(2)},
             'singular': bool(getattr(comparison, f'{end}_lock').singular),
-            'gimbal_lock': _lock(getattr(comparison, f'{end}_lock'), degrees)}
+            'gimbal_lock': _lock(getattr(comparison, f'{end}_lock'), degrees),
+            'lock_offset': float(_angles(getattr(comparison, f'{end}_offset'), degrees))}
 
 
 def comparison_document(comparison: Comparison, kinds, alternatives: Dict[str, float],
@@ -107,6 +108,9 @@ def comparison_text(document: dict) -> str:
             out.append(f"{'':6} gimbal lock: middle angle {lock['middle']:.4f}, only"
                        f" {lock['fixed']} = {lock['value']:.4f} is fixed; each candidate"
                        ' uses its best member of the family')
+            if info['lock_offset'] > 0:
+                out.append(f"{'':6} within the lock tolerance: moved"
+                           f" {info['lock_offset']:.3g} {unit} onto the lock")
     out.append(f"geodesic angle {document['geodesic_angle']:.4f} {unit}"
                + ('; ANTIPODAL: two geodesics are equally short, log picks one'
                   if document['antipodal'] else ''))

@@ -21,6 +21,7 @@ from .lines import (COMBINATIONS, euler_line, measure_euler_lines, quaternion_li
                     TRANSITIONS)
 from .lock_search import locked_candidates
 from .metrics import distance, NORMS, path_length
+from .near_lock import check_lock_tolerance, LOCK_TOLERANCE, snap_to_lock
 from .rotations import check_rotation
 from .sequences import SEQUENCES
 from .validation import choice, integer
@@ -98,6 +99,10 @@ class Comparison:
     steps: Optional[np.ndarray]
     distances: np.ndarray  # (K, N)
     lengths: Tuple[float, ...]
+    # Rotation angle (rad) from the requested boundary to ``start`` / ``goal``: nonzero where
+    # a boundary within the lock tolerance was replaced by the nearest locked matrix.
+    start_offset: float = 0.0
+    goal_offset: float = 0.0
 
     @cached_property
     def candidates(self) -> Tuple[Candidate, ...]:
@@ -213,12 +218,14 @@ def _candidates(start, goal, sequence, t, norm, extrinsic, rotation_vector=None,
 
 
 def compare(start, goal, parameterization: str, samples: int = 100, norm: str = '1',
-            extrinsic: bool = False) -> Comparison:
+            extrinsic: bool = False, lock_tolerance: float = LOCK_TOLERANCE) -> Comparison:
     """
     Measure every candidate path of ``parameterization`` between two rotations (3, 3).
 
     ``parameterization`` is one of the 12 sequences (32 candidates, see :attr:`Comparison.table`)
-    or ``"geodesic"``, ``"rotation_vector"``, ``"quaternion"`` (one candidate each).
+    or ``"geodesic"``, ``"rotation_vector"``, ``"quaternion"`` (one candidate each).  For a
+    sequence, a boundary within ``lock_tolerance`` (rad) of gimbal lock is handled as locked
+    (:mod:`so3_interp.near_lock`; ``start_offset`` and ``goal_offset`` say how far it moved).
     """
     start = check_rotation(start, 'start')
     goal = check_rotation(goal, 'goal')
@@ -229,12 +236,19 @@ def compare(start, goal, parameterization: str, samples: int = 100, norm: str = 
     samples = integer(samples, 'samples', 2, MAX_SAMPLES)
     choice(norm, 'norm', NORMS)
     return compare_rotations(start, goal, parameterization, sample_times(samples), norm,
-                             extrinsic)
+                             extrinsic, check_lock_tolerance(lock_tolerance))
 
 
 def compare_rotations(start: np.ndarray, goal: np.ndarray, parameterization: str,
-                      t: np.ndarray, norm: str, extrinsic: bool = False) -> Comparison:
+                      t: np.ndarray, norm: str, extrinsic: bool = False,
+                      lock_tolerance: float = LOCK_TOLERANCE) -> Comparison:
     """Do :func:`compare` for checked rotations (3, 3) and valid options, at the times ``t``."""
+    offsets = {}
+    if parameterization in SEQUENCES:
+        start, offsets['start_offset'] = snap_to_lock(start, parameterization, extrinsic,
+                                                      lock_tolerance)
+        goal, offsets['goal_offset'] = snap_to_lock(goal, parameterization, extrinsic,
+                                                    lock_tolerance)
     rotation_vector = relative_rotation_vector(start, goal)
     common = {'parameterization': parameterization, 'norm': norm, 'extrinsic': extrinsic,
               'start': start, 'goal': goal, 't': t, 'rotation_vector': rotation_vector,
@@ -259,4 +273,4 @@ def compare_rotations(start: np.ndarray, goal: np.ndarray, parameterization: str
     return Comparison(start_sets=sets[0], goal_sets=sets[1], start_lock=locks[0],
                       goal_lock=locks[1], starts=a.reshape(32, 3), steps=step.reshape(32, 3),
                       distances=d.reshape(32, -1), lengths=tuple(lengths.ravel().tolist()),
-                      **common)
+                      **common, **offsets)

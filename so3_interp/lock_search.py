@@ -44,8 +44,11 @@ LEVELS = ((129, 6), (1025, 4))
 #: How far the optimum of a level may lie from that of the level before (rad): with N
 #: samples the sum over t_i moves it by O(1 / N^2), seen up to 0.02 from 64 samples.
 SHIFT = 0.05
-#: How far beside a jump of a step the scan looks (rad).
-EDGE = 1e-9
+#: How far beside a jump of a step the scan looks (rad).  The refinement then goes on to the
+#: jump itself where D falls towards it; a piece narrower than twice this is not scanned,
+#: so that one a rounding of the input opens up (two jumps that coincide for the exact
+#: input) does not change the answer.
+EDGE = 1e-6
 #: Samples per block of the evaluation, to bound the memory of the derivatives.
 BLOCK = 1024
 #: Below this, sin(angle) is taken as 0 and the angle norms' derivatives as 0 (a sample

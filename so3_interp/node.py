@@ -255,7 +255,8 @@ class Interpolator(Node):
                 start_position=(p0.x, p0.y, p0.z), goal_position=(p1.x, p1.y, p1.z),
                 timing=values['timing'], duration=values['duration'],
                 max_angular_velocity=values['max_angular_velocity'],
-                max_angular_acceleration=values['max_angular_acceleration']))
+                max_angular_acceleration=values['max_angular_acceleration'],
+                lock_tolerance=values['lock_tolerance']))
         else:
             result = refusal(reason)
         if result.ok:

@@ -13,6 +13,7 @@ from typing import Any, Optional, Tuple, Union
 from .compare import MAX_SAMPLES, PARAMETERIZATIONS
 from .lines import COMBINATIONS, TRANSITIONS
 from .metrics import NORMS
+from .near_lock import LOCK_TOLERANCE, MAX_LOCK_TOLERANCE
 from .timing import MAX_DURATION, PROFILES
 
 #: How the node publishes ``~/orientation``: one message every duration / (N - 1), all at
@@ -93,6 +94,11 @@ PARAMETERS = (
     ParameterSpec(
         'joint_name', 'orientation', 'Name of the one joint of ~/trajectory.',
         constraints='not empty, no whitespace'),
+    ParameterSpec(
+        'lock_tolerance', LOCK_TOLERANCE, 'Euler sequences: a boundary this close (rad) to'
+        ' gimbal lock is handled as locked, moved onto the lock by at most this much.',
+        low=0.0, high=MAX_LOCK_TOLERANCE,
+        constraints=f'radians in [0, {MAX_LOCK_TOLERANCE:g}]'),
 )
 
 _SPECS = {spec.name: spec for spec in PARAMETERS}

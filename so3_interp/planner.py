@@ -18,6 +18,7 @@ from .compare import compare_rotations, Comparison, MAX_SAMPLES, PARAMETERIZATIO
 from .geodesic import geodesic_quaternions, sample_times
 from .lines import COMBINATIONS, TRANSITIONS
 from .metrics import distance, NORMS
+from .near_lock import check_lock_tolerance, LOCK_TOLERANCE
 from .quaternions import (canonical_quaternion, matrix_from_quaternion, normalize_quaternion,
                           quaternion_from_rotation, same_hemisphere, UNIT_TOL)
 from .rates import candidate_path, candidate_rates
@@ -43,6 +44,7 @@ class PlanRequest:
     duration: float = 1.0  # T (s), unless a limit needs longer
     max_angular_velocity: float = 0.0  # rad/s; 0: no limit
     max_angular_acceleration: float = 0.0  # rad/s^2; 0: no limit
+    lock_tolerance: float = LOCK_TOLERANCE  # rad: this near gimbal lock counts as locked
 
 
 @dataclass(frozen=True)
@@ -112,6 +114,7 @@ def _plan(request: PlanRequest) -> Plan:
         raise ValueError(f'duration must be seconds in (0, {MAX_DURATION:g}], got {duration!r}')
     max_velocity = _limit(request.max_angular_velocity, 'max_angular_velocity')
     max_acceleration = _limit(request.max_angular_acceleration, 'max_angular_acceleration')
+    lock_tolerance = check_lock_tolerance(request.lock_tolerance)
     warnings = []
     quats = []
     for name, raw in (('start', request.start), ('goal', request.goal)):
@@ -127,7 +130,8 @@ def _plan(request: PlanRequest) -> Plan:
     # Rotations of quaternions just normalized: compare's checks of them would be redundant.
     start, goal = matrix_from_quaternion(np.stack(quats))
     comparison = compare_rotations(start, goal, request.parameterization,
-                                   sample_times(samples), request.norm)
+                                   sample_times(samples), request.norm,
+                                   lock_tolerance=lock_tolerance)
     candidate = comparison.select(request.transition, request.combination)
     if request.parameterization == 'geodesic':
         # Its distances are 0 in every norm, so they are its angle deviations too.
@@ -199,6 +203,8 @@ def _report(request: PlanRequest, comparison: Comparison, candidate, deviation: 
         ('max_angle_deviation', _number(deviation)),
         ('start_singular', str(bool(euler and comparison.start_lock.singular)).lower()),
         ('goal_singular', str(bool(euler and comparison.goal_lock.singular)).lower()),
+        ('start_lock_offset', _number(comparison.start_offset)),
+        ('goal_lock_offset', _number(comparison.goal_offset)),
         ('antipodal', str(comparison.antipodal).lower()),
         ('timing', request.timing),
         ('duration', _number(timed.duration)),

@@ -165,6 +165,19 @@ def test_compare_flags_gimbal_lock_and_antipodal():
     assert 'ANTIPODAL' in text and 'gimbal lock' not in text
 
 
+def test_lock_tolerance_moves_a_rounded_locked_start_onto_the_lock():
+    # The identity's quaternion, off by 1e-7 in x: within the default tolerance it is locked
+    # and moved back by the 2e-7 rad that the rounding turned it; with 0 it is regular.
+    argv = ('compare', '--sequence', 'ZYZ', '--start-quat', '1e-7', '0', '0', '1', '--goal',
+            *GOAL, '--degrees', '--json')
+    near = json.loads(ok(*argv))
+    assert near['start']['singular'] is True
+    assert near['start']['lock_offset'] == pytest.approx(np.degrees(2e-7), rel=1e-6)
+    exact = json.loads(ok(*argv, '--lock-tolerance', '0'))
+    assert exact['start']['singular'] is False and exact['start']['lock_offset'] == 0.0
+    assert 'moved' in ok(*argv[:-1])
+
+
 def test_path_csv():
     out = ok('path', '--parameterization', 'ZYZ', '--start', *START, '--goal', *GOAL,
              '--degrees', '--samples', '5')
@@ -293,6 +306,10 @@ def test_output_file_is_whole_or_untouched(tmp_path):
 
 BAD = [
     (['compare', '--sequence', 'ZZZ', '--start', *START, '--goal', *GOAL], "'ZZZ'"),
+    (['compare', *THESIS, '--lock-tolerance', '0.5'], '--lock-tolerance'),
+    (['path', '--parameterization', 'ZYZ', '--start', *START, '--goal', *GOAL,
+      '--lock-tolerance', '-1e-3'], '--lock-tolerance'),
+    (['compare', *THESIS, '--lock-tolerance', 'nan'], 'nan'),
     (['path', '--parameterization', 'ZYZ', '--combination', 'SSX', '--start', *START,
       '--goal', *GOAL], "'SSX'"),
     (['path', '--parameterization', 'ZYZ', '--transition', '1A3B', '--start', *START,

@@ -303,7 +303,8 @@ def test_best_is_the_first_smallest(sequence, extrinsic, a1, b1, c1, a2, b2, c2,
 def test_every_candidate_joins_the_boundaries(sequence, extrinsic, a1, b1, c1, a2, b2, c2):
     ra = euler([a1, b1, c1], sequence, extrinsic)
     rb = euler([a2, b2, c2], sequence, extrinsic)
-    c = compare(ra, rb, sequence, samples=5, extrinsic=extrinsic)
+    # Without a lock tolerance every boundary is joined exactly, even 1e-9 from a lock.
+    c = compare(ra, rb, sequence, samples=5, extrinsic=extrinsic, lock_tolerance=0.0)
     assert len(c.candidates) == 32
     for candidate in c.candidates:
         _, matrices = c.path(candidate)
@@ -506,7 +507,7 @@ def test_near_locked_start_paths_still_start_at_the_boundary(sequence, extrinsic
     start = np.array([0.9, middle + offset, 2.3])
     goal = regular_angles(sequence, 4.1, 0.62, 5.2)
     ra, rb = euler(start, sequence, extrinsic), euler(goal, sequence, extrinsic)
-    c = compare(ra, rb, sequence, samples=6, extrinsic=extrinsic)
+    c = compare(ra, rb, sequence, samples=6, extrinsic=extrinsic, lock_tolerance=0.0)
     worst = max(np.abs(c.path(candidate)[1][0] - ra).max() for candidate in c.candidates)
     assert worst <= 1e-12, f'a path starts {worst:.3g} away from the start matrix'
 

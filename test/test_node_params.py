@@ -19,7 +19,8 @@ SPECS = {spec.name: spec for spec in PARAMETERS}
 def test_the_issue_lists_every_parameter():
     assert list(SPECS) == ['parameterization', 'combination', 'transition', 'samples',
                            'duration', 'norm', 'stream', 'frame_id', 'timing',
-                           'max_angular_velocity', 'max_angular_acceleration', 'joint_name']
+                           'max_angular_velocity', 'max_angular_acceleration', 'joint_name',
+                           'lock_tolerance']
 
 
 def test_choices_come_from_the_core():
