@@ -40,7 +40,7 @@ STARTS = 2
 #: STARTS points, the second the better one of each combination.  On more than the last
 #: level's samples the optimum moves by about 1e-4 rad at most (the sum over t_i tends to
 #: an integral), which changes D by far less than 1e-6 relative, so no level uses N itself.
-LEVELS = ((129, 6), (1025, 4))
+LEVELS = ((129, 6), (513, 4))
 #: How far the optimum of a level may lie from that of the level before (rad): with N
 #: samples the sum over t_i moves it by O(1 / N^2), seen up to 0.02 from 64 samples.
 SHIFT = 0.05
@@ -49,6 +49,8 @@ SHIFT = 0.05
 #: so that one a rounding of the input opens up (two jumps that coincide for the exact
 #: input) does not change the answer.
 EDGE = 1e-6
+#: The compass search's first distance (rad) and its rounds (two free angles).
+COMPASS = (0.02, 18)
 #: Samples per block of the evaluation, to bound the memory of the derivatives.
 BLOCK = 1024
 #: Below this, sin(angle) is taken as 0 and the angle norms' derivatives as 0 (a sample
@@ -390,13 +392,46 @@ def _refine(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarr
     return p, steps, total, radius
 
 
+def _compass(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
+             bounds, radius: np.ndarray, count: int):
+    """
+    Two free angles: Newton (:func:`_refine`), then a compass search; return as _refine.
+
+    Newton stalls at the vertex of a cone, which the norms 1 and inf give where a line can
+    follow the geodesic; the compass search tries 8 directions at a distance that halves
+    whenever none of them lowers D, so it closes in on a vertex as on a smooth minimum.
+    """
+    p, steps, total, radius = _refine(problem, measure, p, steps, bounds, radius, count)
+    lo, hi = bounds
+    angles = np.arange(8) * (np.pi / 4)
+    directions = np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (8, 2)
+    size = np.full(len(p), COMPASS[0])
+    for _ in range(COMPASS[1]):
+        delta = size[:, None, None] * directions  # (P, 8, 2)
+        trial_p = p[:, None, :] + delta
+        trial_steps = steps[:, None, :] + delta @ problem.S.T
+        inside = np.all((trial_steps >= lo[:, None] - TINY) & (trial_steps <= hi[:, None] + TINY),
+                        axis=-1)
+        values = measure.totals(problem.starts(trial_p).reshape(-1, 3).T,
+                                trial_steps.reshape(-1, 3).T).reshape(inside.shape)
+        values = np.where(inside, values, np.inf)
+        pick = np.argmin(values, axis=1)
+        rows = np.arange(len(p))
+        better = values[rows, pick] < total
+        p = np.where(better[:, None], trial_p[rows, pick], p)
+        steps = np.where(better[:, None], np.clip(trial_steps[rows, pick], lo, hi), steps)
+        total = np.where(better, values[rows, pick], total)
+        size = np.where(better, size, 0.5 * size)
+    return p, steps, total, radius
+
+
 def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
              bounds, radius: np.ndarray, count: int):
     """
     One free angle: close in on a sign change of D' from each point; return as _refine.
 
     Where D falls towards the end of the piece the end is the answer, exactly.  Otherwise
-    [a, b] holds D'(a) < 0 < D'(b), and each round measures two points in it: the root of
+    [a, b] holds D'(a) < 0 < D'(b), and each round measures three points in it: the root of
     D' interpolated linearly (exact for a parabola), the crossing of the tangents at a
     and b (exact for a V, which the norms 1 and inf give near the geodesic), and its
     midpoint.
@@ -472,9 +507,10 @@ def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence
     p, steps = p.reshape(-1, free), steps.reshape(-1, 3)
     bounds = _way_bounds(steps, np.repeat(LONG_WAY, STARTS, axis=0))
     radius = np.full(len(p), TWO_PI / GRID[free - 1])
-    refine = _bracket if free == 1 else _refine
+    # Two free angles: the compass search on the first level, where its rounds are cheap.
+    refines = [_bracket] * len(LEVELS) if free == 1 else [_compass, _refine]
     previous, total = None, None
-    for samples, count in LEVELS:
+    for (samples, count), refine in zip(LEVELS, refines):
         level = measure(samples)
         if previous is not None:
             if level.t.size == previous:
