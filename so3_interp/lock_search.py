@@ -7,10 +7,12 @@ start angles and steps are affine in the free angles as long as no step crosses 
 its way's range (S: [-pi, pi]; L: [pi, 2 pi] or [-2 pi, -pi]); D is smooth on each such
 piece and jumps between them.  The search:
 
-1. scans a grid of members on a few samples (every piece, where D's basins are);
-2. refines the two best grid minima of each combination by Newton steps in a trust region
-   on the piece (D with its exact first and second derivatives in the free angles), which
-   stop exactly at the piece's end where D keeps falling towards a jump;
+1. scans a grid of members on a few samples, and the members just beside every jump;
+2. refines the two best scan minima of each combination on its piece, with D's exact
+   derivatives in the free angles: one free angle by closing in on a sign change of D'
+   (:func:`_bracket`), two by Newton steps in a trust region, then a compass search
+   (:func:`_compass`); both stop exactly at the piece's end where D keeps falling towards
+   a jump;
 3. repeats 2 for the better of the two on more samples (:data:`LEVELS`).
 
 The levels' sample counts are capped, so beyond them the search costs the same at any N;

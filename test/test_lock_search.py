@@ -22,6 +22,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation, Slerp
 from so3_interp import compare
+from so3_interp.euler import solve_euler
+from so3_interp.geodesic import relative_rotation_vector
+from so3_interp.lock_search import _Measure, _Problem
 
 TWO_PI = 2.0 * np.pi
 SEQUENCES = ('XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX', 'XYX', 'XZX', 'YXY', 'YZY', 'ZXZ', 'ZYZ')
@@ -639,3 +642,43 @@ def test_best_member_next_to_a_jump(sequence):
     assert best[k] == pytest.approx(2.8549234517, abs=1e-8)
     assert abs(lines[k][1][2]) == pytest.approx(np.pi, abs=1e-9)
     check_locked(sequence, False, start, goal, samples=16)
+
+
+# --- the search's own derivatives ---------------------------------------------------------
+
+@pytest.mark.parametrize('norm', ['1', 'inf', 'fro', 'angle', '2'])
+@pytest.mark.parametrize('sequence, extrinsic, both', [
+    ('ZYZ', False, False), ('XZY', True, False), ('YXY', True, True), ('ZXY', False, True)])
+def test_the_search_differentiates_d_exactly(sequence, extrinsic, both, norm):
+    """D's gradient and Hessian in the free angles agree with central differences of D."""
+    rng = rng_for('derivatives', sequence, extrinsic)
+    start = scipy_matrix(locked_angles(lock_values(sequence)[0], rng), sequence, extrinsic)
+    goal = (scipy_matrix(locked_angles(lock_values(sequence)[1], rng), sequence, extrinsic)
+            if both else scipy_matrix(rng.uniform(0.3, 1.2, 3), sequence, extrinsic))
+    sets, lock = solve_euler(np.stack([start, goal]), sequence, extrinsic)
+    locks = [type(lock)(*(field[e] for field in lock)) for e in (0, 1)]
+    problem = _Problem([sets[0], sets[1]], locks)
+    measure = _Measure(problem, sequence, extrinsic, np.linspace(0.0, 1.0, 20),
+                       (start, relative_rotation_vector(start, goal)), norm)
+    p = rng.uniform(0.0, TWO_PI, (8, problem.free))
+    steps = problem.wrapped_steps(p)[np.arange(8), np.arange(8)]  # one combination each
+
+    def at(q):
+        return measure.totals(problem.starts(q).T, (steps + (q - p) @ problem.S.T).T)
+
+    total, gradient, hessian = measure.derivatives(problem.starts(p).T, steps.T)
+    np.testing.assert_allclose(total, at(p), rtol=1e-12)
+    h = 1e-5
+    for f in range(problem.free):
+        e = np.eye(problem.free)[f] * h
+        numeric = (at(p + e) - at(p - e)) / (2 * h)
+        np.testing.assert_allclose(gradient[:, f], numeric, rtol=1e-4,
+                                   atol=1e-5 * (1 + total.max()))
+        if norm in ('fro', '2', 'angle'):  # smooth where d > 0; 1 and inf are piecewise linear
+            row = [(measure.derivatives(problem.starts(p + e).T,
+                                        (steps + e @ problem.S.T).T)[1][:, g]
+                    - measure.derivatives(problem.starts(p - e).T,
+                                          (steps - e @ problem.S.T).T)[1][:, g]) / (2 * h)
+                   for g in range(problem.free)]
+            np.testing.assert_allclose(hessian[:, f], np.stack(row, axis=-1), rtol=1e-3,
+                                       atol=1e-4 * (1 + total.max()))
