@@ -8,7 +8,7 @@ the four transitions share those lines.  The other parameterizations
 (geodesic, rotation_vector, quaternion) have a single candidate.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Optional, Tuple
 
@@ -103,6 +103,10 @@ class Comparison:
     # a boundary within the lock tolerance was replaced by the nearest locked matrix.
     start_offset: float = 0.0
     goal_offset: float = 0.0
+    # Samplings that compare_rotations made anyway (geodesic, rotation_vector, quaternion),
+    # kept so that reference() and path() need not make them again.
+    sampled_reference: Optional[np.ndarray] = field(default=None, repr=False, compare=False)
+    sampled_line: Optional[np.ndarray] = field(default=None, repr=False, compare=False)
 
     @cached_property
     def candidates(self) -> Tuple[Candidate, ...]:
@@ -146,10 +150,14 @@ class Comparison:
 
     @cached_property
     def _reference(self) -> np.ndarray:
+        if self.sampled_reference is not None:
+            return self.sampled_reference
         return geodesic_path(self.start, self.rotation_vector, self.t)
 
     @cached_property
     def _line_path(self) -> np.ndarray:
+        if self.sampled_line is not None:
+            return self.sampled_line
         return _line(self.parameterization, self.start, self.goal, self.t)
 
     def path(self, candidate: Candidate):
@@ -186,7 +194,7 @@ def _candidates(start, goal, sequence, t, norm, extrinsic, rotation_vector=None,
     # One solve for both ends; indexing as below gives the types a solve of one end gives.
     both, lock = solve_euler(np.stack(np.broadcast_arrays(start, goal)), sequence, extrinsic)
     sets = [both[0], both[1]]
-    locks = [GimbalLock(lock.singular[e], *(field[e, ...] for field in lock[1:])) for e in (0, 1)]
+    locks = [GimbalLock(lock.singular[e], *(part[e, ...] for part in lock[1:])) for e in (0, 1)]
     if rotation_vector is None:
         rotation_vector = relative_rotation_vector(start, goal)
     lead = rotation_vector.shape[:-1]
@@ -262,12 +270,10 @@ def compare_rotations(start: np.ndarray, goal: np.ndarray, parameterization: str
         else:
             matrices = _line(parameterization, start, goal, t)
             distances = distance(matrices, reference, norm)[None]
-        comparison = Comparison(start_sets=None, goal_sets=None, start_lock=None,
-                                goal_lock=None, starts=None, steps=None, distances=distances,
-                                lengths=(float(path_length(matrices)),), **common)
-        # Seed the caches of reference() and path(): both samplings are at hand.
-        comparison.__dict__.update(_reference=reference, _line_path=matrices)
-        return comparison
+        return Comparison(start_sets=None, goal_sets=None, start_lock=None, goal_lock=None,
+                          starts=None, steps=None, distances=distances,
+                          lengths=(float(path_length(matrices)),), sampled_reference=reference,
+                          sampled_line=matrices, **common)
     sets, locks, a, step, d, lengths = _candidates(start, goal, parameterization, t, norm,
                                                    extrinsic, rotation_vector, lengths=True)
     return Comparison(start_sets=sets[0], goal_sets=sets[1], start_lock=locks[0],
