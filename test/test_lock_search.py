@@ -580,6 +580,18 @@ def test_locked_start(sequence, extrinsic):
     check_locked(sequence, extrinsic, start, goal, samples=16)
 
 
+@pytest.mark.parametrize('sequence, extrinsic, samples', [
+    ('ZYZ', False, 64), ('XYZ', True, 64), ('XZX', False, 200),
+])
+def test_locked_start_at_more_samples(sequence, extrinsic, samples):
+    """More samples than a coarse level of the search has, where it must carry its optima."""
+    rng = rng_for('more', sequence, extrinsic)
+    middle = lock_values(sequence)[1 - middle_index(sequence, extrinsic)]
+    start = scipy_matrix(locked_angles(middle, rng), sequence, extrinsic)
+    goal = scipy_matrix(regular_angles(sequence, rng), sequence, extrinsic)
+    check_locked(sequence, extrinsic, start, goal, samples=samples)
+
+
 @pytest.mark.parametrize('sequence', SEQUENCES)
 def test_locked_goal(sequence):
     """A locked goal, extrinsic for every other sequence, at the lock value starts don't use."""
