@@ -367,7 +367,7 @@ def _feasible(delta: np.ndarray, steps: np.ndarray, lo: np.ndarray, hi: np.ndarr
 def _refine(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
             bounds, radius: np.ndarray, count: int):
     """
-    Newton steps in a trust region on each point's piece; return p, steps, D and radius.
+    Newton steps in a trust region on each point's piece; return p, steps and D.
 
     ``count`` steps each cost one evaluation with derivatives; the last point is only
     measured.  A step that does not lower D is undone and the region shrinks.
@@ -391,7 +391,7 @@ def _refine(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarr
         if trial[1] is not None:
             gradient = np.where(better[:, None], trial[1], gradient)
             hessian = np.where(better[:, None, None], trial[2], hessian)
-    return p, steps, total, radius
+    return p, steps, total
 
 
 def _compass(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
@@ -403,7 +403,7 @@ def _compass(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
     follow the geodesic; the compass search tries 8 directions at a distance that halves
     whenever none of them lowers D, so it closes in on a vertex as on a smooth minimum.
     """
-    p, steps, total, radius = _refine(problem, measure, p, steps, bounds, radius, count)
+    p, steps, total = _refine(problem, measure, p, steps, bounds, radius, count)
     lo, hi = bounds
     angles = np.arange(8) * (np.pi / 4)
     directions = np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (8, 2)
@@ -424,7 +424,7 @@ def _compass(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
         steps = np.where(better[:, None], np.clip(trial_steps[rows, pick], lo, hi), steps)
         total = np.where(better, values[rows, pick], total)
         size = np.where(better, size, 0.5 * size)
-    return p, steps, total, radius
+    return p, steps, total
 
 
 def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
@@ -487,7 +487,7 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
             b, db, gb = np.where(right, x, b), np.where(right, d, db), np.where(right, g, gb)
         open_ = np.zeros_like(open_)
     best_steps = np.clip(steps + (best_x - x0)[:, None] * slope, lo, hi)
-    return best_x[:, None], best_steps, best_d, np.abs(b - a) + TINY
+    return best_x[:, None], best_steps, best_d
 
 
 def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence: str,
@@ -508,7 +508,7 @@ def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence
     p, steps = _scan(problem, measure(SCAN_SAMPLES[free - 1]))
     p, steps = p.reshape(-1, free), steps.reshape(-1, 3)
     bounds = _way_bounds(steps, np.repeat(LONG_WAY, STARTS, axis=0))
-    radius = np.full(len(p), TWO_PI / GRID[free - 1])
+    radius = np.full(len(p), TWO_PI / GRID[free - 1])  # a grid step: the scan's precision
     # Two free angles: the compass search on the first level, where its rounds are cheap.
     refines = [_bracket] * len(LEVELS) if free == 1 else [_compass, _refine]
     previous, total = None, None
@@ -522,7 +522,7 @@ def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence
             p, steps = p[best], steps[best]
             radius = np.full(len(p), SHIFT)
             bounds = tuple(bound[best] for bound in bounds)
-        p, steps, total, radius = refine(problem, level, p, steps, bounds, radius, count)
+        p, steps, total = refine(problem, level, p, steps, bounds, radius, count)
         previous = level.t.size
     best = np.argmin(total.reshape(8, -1), axis=1) + np.arange(8) * (len(p) // 8)
     return normalize_angles(problem.starts(p[best])), steps[best]
