@@ -37,12 +37,12 @@ from .sequences import parse_sequence
 SCAN_SAMPLES = (33, 17)
 GRID = (64, 16)
 #: Grid minima per combination that are refined.
-STARTS = 2
+STARTS = (3, 2)
 #: The refinement's levels: samples (at most N) and Newton steps.  The first refines the
 #: STARTS points, the second the better one of each combination.  On more than the last
 #: level's samples the optimum moves by about 1e-4 rad at most (the sum over t_i tends to
 #: an integral), which changes D by far less than 1e-6 relative, so no level uses N itself.
-LEVELS = ((129, 6), (513, 4))
+LEVELS = ((129, 4), (513, 4))
 #: How far the optimum of a level may lie from that of the level before (rad): with N
 #: samples the sum over t_i moves it by O(1 / N^2), seen up to 0.02 from 64 samples.
 SHIFT = 0.05
@@ -53,6 +53,10 @@ SHIFT = 0.05
 EDGE = 1e-6
 #: The compass search's first distance (rad) and its rounds (two free angles).
 COMPASS = (0.02, 18)
+#: Members of the zoom around each start (one free angle).
+#: The zoom around each start (one free angle): its half width (rad), its members'
+#: matrices at most (members times samples), and its members at least and at most.
+ZOOM = (2 * TWO_PI / GRID[0], 1100, 9, 33)
 #: Samples per block of the evaluation, to bound the memory of the derivatives.
 BLOCK = 1024
 #: Below this, sin(angle) is taken as 0 and the angle norms' derivatives as 0 (a sample
@@ -154,6 +158,7 @@ class _Measure:
             angles = starts[..., None] + steps[..., None] * t[block]
             yield (euler_to_entries(list(angles), self.sequence, self.extrinsic),
                    self.reference[:, None, block], block)
+
 
     def totals(self, starts: np.ndarray, steps: np.ndarray) -> np.ndarray:
         """D (P,) of the lines with start angles and steps (3, P)."""
@@ -308,7 +313,7 @@ def _scan(problem: _Problem, measure: _Measure):
             minimum &= on_grid <= np.roll(on_grid, shift, axis=dim)
     score = np.concatenate([np.where(minimum, on_grid, np.inf).reshape(8, -1),
                             totals[:, grid.shape[0]:]], axis=1)
-    pick = np.argsort(score, axis=1, kind='stable')[:, :STARTS]
+    pick = np.argsort(score, axis=1, kind='stable')[:, :STARTS[free - 1]]
     return points[pick], np.take_along_axis(steps, pick[..., None], axis=1)
 
 
@@ -395,28 +400,29 @@ def _refine(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarr
 
 
 def _compass(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
-             bounds, radius: np.ndarray, count: int):
+             bounds, total: np.ndarray):
     """
-    Two free angles: Newton (:func:`_refine`), then a compass search; return as _refine.
+    Two free angles: a compass search from p, whose D is ``total``; return as _refine.
 
-    Newton stalls at the vertex of a cone, which the norms 1 and inf give where a line can
-    follow the geodesic; the compass search tries 8 directions at a distance that halves
-    whenever none of them lowers D, so it closes in on a vertex as on a smooth minimum.
+    Newton (:func:`_refine`) stalls at the vertex of a cone, which the norms 1 and inf give
+    where a line can follow the geodesic; the compass search tries 8 directions at a
+    distance that halves whenever none of them lowers D, so it closes in on a vertex as on
+    a smooth minimum.
     """
-    p, steps, total = _refine(problem, measure, p, steps, bounds, radius, count)
     lo, hi = bounds
     angles = np.arange(8) * (np.pi / 4)
     directions = np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (8, 2)
     size = np.full(len(p), COMPASS[0])
     for _ in range(COMPASS[1]):
-        delta = size[:, None, None] * directions  # (P, 8, 2)
+        # A direction that leaves the piece stops at its end, or slides along it: the best
+        # member often lies on a jump's line.
+        delta = _feasible((size[:, None, None] * directions).reshape(-1, 2),
+                          np.repeat(steps, 8, axis=0), np.repeat(lo, 8, axis=0),
+                          np.repeat(hi, 8, axis=0), problem.S).reshape(len(p), 8, 2)
         trial_p = p[:, None, :] + delta
-        trial_steps = steps[:, None, :] + delta @ problem.S.T
-        inside = np.all((trial_steps >= lo[:, None] - TINY) & (trial_steps <= hi[:, None] + TINY),
-                        axis=-1)
+        trial_steps = np.clip(steps[:, None, :] + delta @ problem.S.T, lo[:, None], hi[:, None])
         values = measure.totals(problem.starts(trial_p).reshape(-1, 3).T,
-                                trial_steps.reshape(-1, 3).T).reshape(inside.shape)
-        values = np.where(inside, values, np.inf)
+                                trial_steps.reshape(-1, 3).T).reshape(len(p), 8)
         pick = np.argmin(values, axis=1)
         rows = np.arange(len(p))
         better = values[rows, pick] < total
@@ -425,6 +431,36 @@ def _compass(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
         total = np.where(better, values[rows, pick], total)
         size = np.where(better, size, 0.5 * size)
     return p, steps, total
+
+
+def _piece(slope: np.ndarray, steps: np.ndarray, bounds) -> Tuple[np.ndarray, np.ndarray]:
+    """Offsets (P,) of the ends of each point's piece from it, one free angle."""
+    moves = slope != 0.0
+    ends = [(bound[:, moves] - steps[:, moves]) / slope[moves] for bound in bounds]
+    return np.max(np.minimum(*ends), axis=1), np.min(np.maximum(*ends), axis=1)
+
+
+def _zoom(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray, bounds,
+          width: float, points: int):
+    """
+    One free angle: the best of ``points`` members spread over p +- width on p's piece.
+
+    Return p, steps and the spacing.  The norms 1, inf and angle give D kinks that split
+    a basin into minima a few hundredths of a radian apart, which a root of D' from the
+    scan's point would not choose between.
+    """
+    lo, hi = bounds
+    slope = problem.S[:, 0]
+    back, ahead = _piece(slope, steps, bounds)
+    offsets = np.clip(np.linspace(-width, width, points)[:, None], back, ahead)  # (K, P)
+    trial_p = p[:, 0] + offsets
+    trial = np.clip(steps + offsets[..., None] * slope, lo, hi)
+    totals = measure.totals(problem.starts(trial_p[..., None]).reshape(-1, 3).T,
+                            trial.reshape(-1, 3).T).reshape(offsets.shape)
+    pick = np.argmin(totals, axis=0)
+    rows = np.arange(len(p))
+    return (trial_p[pick, rows][:, None], trial[pick, rows],
+            np.full(len(p), 2.0 * width / (points - 1)), totals[pick, rows])
 
 
 def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
@@ -440,23 +476,24 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
     """
     lo, hi = bounds
     slope = problem.S[:, 0]
-    moves = slope != 0.0
-    ends = [(bound[:, moves] - steps[:, moves]) / slope[moves] for bound in (lo, hi)]
-    back = np.max(np.minimum(*ends), axis=1)  # offsets of the piece's ends from p
-    ahead = np.min(np.maximum(*ends), axis=1)
+    back, ahead = _piece(slope, steps, bounds)
     x0 = p[:, 0]
 
     def at(x):
-        """D and D' at the points x (P,), with their steps."""
-        trial = np.clip(steps + (x - x0)[:, None] * slope, lo, hi)
-        total, gradient = measure.slopes(problem.starts(x[:, None]).T, trial.T)
-        return total, gradient[:, 0]
+        """D and D' (K, P) at the points x (K, P): one evaluation for all K."""
+        trial = np.clip(steps + (x - x0)[..., None] * slope, lo, hi)
+        total, gradient = measure.slopes(problem.starts(x[..., None]).reshape(-1, 3).T,
+                                         trial.reshape(-1, 3).T)
+        return total.reshape(x.shape), gradient[:, 0].reshape(x.shape)
 
-    d0, g0 = at(x0)
+    # p and a step of twice the radius each way, so that one evaluation finds the descent.
+    reaches = np.stack([np.zeros_like(x0), np.minimum(ahead, 2.0 * radius),
+                        np.maximum(back, -2.0 * radius)])
+    (d0, d_ahead, d_back), (g0, g_ahead, g_back) = at(x0 + reaches)
     forward = g0 < 0
-    reach = np.where(forward, np.minimum(ahead, 2.0 * radius), np.maximum(back, -2.0 * radius))
+    reach = np.where(forward, reaches[1], reaches[2])
     far = x0 + reach
-    d1, g1 = at(far)
+    d1, g1 = np.where(forward, d_ahead, d_back), np.where(forward, g_ahead, g_back)
     piece_end = np.where(forward, reach >= ahead, reach <= back)
     a = np.where(forward, x0, far)
     b = np.where(forward, far, x0)
@@ -476,8 +513,8 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
                  for x in (secant, tangent, a + 0.5 * width)]
         inner[1] = np.where(open_, x0 + np.where(forward, ahead, back), inner[1])
         inner[0] = np.where(open_, 0.5 * (inner[1] + far), inner[0])
-        values = [at(x) for x in inner]
-        for x, (d, g) in zip(inner, values):
+        inner = np.stack(inner)
+        for x, d, g in zip(inner, *at(inner)):
             better = d < best_d
             best_x, best_d = np.where(better, x, best_x), np.minimum(d, best_d)
             left = g < 0
@@ -507,25 +544,53 @@ def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence
 
     p, steps = _scan(problem, measure(SCAN_SAMPLES[free - 1]))
     p, steps = p.reshape(-1, free), steps.reshape(-1, 3)
-    bounds = _way_bounds(steps, np.repeat(LONG_WAY, STARTS, axis=0))
-    radius = np.full(len(p), TWO_PI / GRID[free - 1])  # a grid step: the scan's precision
-    # Two free angles: the compass search on the first level, where its rounds are cheap.
-    refines = [_bracket] * len(LEVELS) if free == 1 else [_compass, _refine]
-    previous, total = None, None
-    for (samples, count), refine in zip(LEVELS, refines):
-        level = measure(samples)
-        if previous is not None:
-            if level.t.size == previous:
-                break
-            # The better refined start of each combination goes on.
-            best = np.argmin(total.reshape(8, -1), axis=1) + np.arange(8) * (len(p) // 8)
-            p, steps = p[best], steps[best]
-            radius = np.full(len(p), SHIFT)
-            bounds = tuple(bound[best] for bound in bounds)
-        p, steps, total = refine(problem, level, p, steps, bounds, radius, count)
-        previous = level.t.size
-    best = np.argmin(total.reshape(8, -1), axis=1) + np.arange(8) * (len(p) // 8)
-    return normalize_angles(problem.starts(p[best])), steps[best]
+    bounds = _way_bounds(steps, np.repeat(LONG_WAY, STARTS[free - 1], axis=0))
+    search = _one_free if free == 1 else _two_free
+    p, steps = search(problem, measure, p, steps, bounds, t.size)
+    return normalize_angles(problem.starts(p)), steps
+
+
+def _best_of_each(total: np.ndarray, *arrays):
+    """The rows of ``arrays`` (8 K, ...) of each combination's lowest total."""
+    best = np.argmin(total.reshape(8, -1), axis=1) + np.arange(8) * (len(total) // 8)
+    return [array[best] for array in arrays]
+
+
+def _one_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, bounds,
+              samples: int):
+    """
+    The scan's starts zoomed into and the best of each combination refined, on two levels.
+
+    Return its free angle (8, 1) and steps (8, 3).
+    """
+    level = measure(LEVELS[0][0])
+    points = int(np.clip(ZOOM[1] // level.t.size, *ZOOM[2:]))
+    p, steps, spacing, total = _zoom(problem, level, p, steps, bounds, ZOOM[0], points)
+    p, steps, spacing, lo, hi = _best_of_each(total, p, steps, spacing, *bounds)
+    p, steps, spacing, _ = _zoom(problem, level, p, steps, (lo, hi), spacing[0], ZOOM[2])
+    p, steps, _ = _bracket(problem, level, p, steps, (lo, hi), spacing, LEVELS[0][1])
+    if samples > level.t.size:
+        p, steps, _ = _bracket(problem, measure(LEVELS[1][0]), p, steps, (lo, hi),
+                               np.full(len(p), SHIFT), LEVELS[1][1])
+    return p, steps
+
+
+def _two_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, bounds,
+              samples: int):
+    """
+    The scan's starts refined on two levels, the compass search on the first.
+
+    Return the free angles (8, 2) and steps (8, 3).
+    """
+    level = measure(LEVELS[0][0])
+    p, steps, total = _refine(problem, level, p, steps, bounds,
+                              np.full(len(p), TWO_PI / GRID[1]), LEVELS[0][1])
+    p, steps, total, lo, hi = _best_of_each(total, p, steps, total, *bounds)
+    p, steps, total = _compass(problem, level, p, steps, (lo, hi), total)
+    if samples > level.t.size:
+        p, steps, _ = _refine(problem, measure(LEVELS[1][0]), p, steps, (lo, hi),
+                              np.full(len(p), SHIFT), LEVELS[1][1])
+    return p, steps
 
 
 def _set_two(starts: np.ndarray, steps: np.ndarray, proper: bool):
