@@ -37,7 +37,7 @@ from .sequences import parse_sequence
 SCAN_SAMPLES = (33, 17)
 GRID = (64, 16)
 #: Grid minima per combination that are refined.
-STARTS = (3, 2)
+STARTS = ((3, 0), (2, 1))
 #: The refinement's levels: samples (at most N) and Newton steps.  The first refines the
 #: STARTS points, the second the better one of each combination.  On more than the last
 #: level's samples the optimum moves by about 1e-4 rad at most (the sum over t_i tends to
@@ -311,9 +311,18 @@ def _scan(problem: _Problem, measure: _Measure):
     for dim in range(1, free + 1):
         for shift in (1, -1):
             minimum &= on_grid <= np.roll(on_grid, shift, axis=dim)
+    # The best member often lies on a jump (two free angles: anywhere on the jump's line),
+    # and the scan may rank the points beside each angle's jumps, half of them (_edges),
+    # below a grid minimum elsewhere: those get starts of their own.
+    best, beside = STARTS[free - 1]
     score = np.concatenate([np.where(minimum, on_grid, np.inf).reshape(8, -1),
                             totals[:, grid.shape[0]:]], axis=1)
-    pick = np.argsort(score, axis=1, kind='stable')[:, :STARTS[free - 1]]
+    picks = [np.argsort(score, axis=1, kind='stable')[:, :best]]
+    half = (points.shape[0] - grid.shape[0]) // 2
+    for low in (grid.shape[0], grid.shape[0] + half)[:1 if beside == 0 else 2]:
+        picks.append(low + np.argsort(totals[:, low:low + half], axis=1,
+                                      kind='stable')[:, :beside])
+    pick = np.concatenate(picks, axis=1)
     return points[pick], np.take_along_axis(steps, pick[..., None], axis=1)
 
 
@@ -544,7 +553,7 @@ def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence
 
     p, steps = _scan(problem, measure(SCAN_SAMPLES[free - 1]))
     p, steps = p.reshape(-1, free), steps.reshape(-1, 3)
-    bounds = _way_bounds(steps, np.repeat(LONG_WAY, STARTS[free - 1], axis=0))
+    bounds = _way_bounds(steps, np.repeat(LONG_WAY, p.shape[0] // 8, axis=0))
     search = _one_free if free == 1 else _two_free
     p, steps = search(problem, measure, p, steps, bounds, t.size)
     return normalize_angles(problem.starts(p)), steps
