@@ -7,13 +7,18 @@ start angles and steps are affine in the free angles as long as no step crosses 
 its way's range (S: [-pi, pi]; L: [pi, 2 pi] or [-2 pi, -pi]); D is smooth on each such
 piece and jumps between them.  The search:
 
-1. scans a grid of members on a few samples, and the members just beside every jump;
-2. refines the two best scan minima of each combination on its piece, with D's exact
-   derivatives in the free angles: one free angle by closing in on a sign change of D'
-   (:func:`_bracket`), two by Newton steps in a trust region, then a compass search
-   (:func:`_compass`); both stop exactly at the piece's end where D keeps falling towards
-   a jump;
-3. repeats 2 for the better of the two on more samples (:data:`LEVELS`).
+1. scans a grid of members on a few samples, and the members just beside every jump, and
+   picks starts among them (:func:`_scan`);
+2. with one free angle (:func:`_one_free`), zooms into each start on the first level's
+   samples: the best of a few members around it (:func:`_zoom`), as the norms 1, inf and
+   angle split a basin into nearby minima; then, for the best start of each combination,
+   a finer zoom and a close-in on a sign change of D' with its exact derivative
+   (:func:`_bracket`), which stops exactly at the piece's end where D keeps falling
+   towards a jump;
+3. with two (:func:`_two_free`), Newton steps in a trust region with D's exact gradient and
+   Hessian from every start, then a compass search (:func:`_compass`) from the best of each
+   combination, both sliding along a piece's end;
+4. refines once more on more samples (:data:`LEVELS`).
 
 The levels' sample counts are capped, so beyond them the search costs the same at any N;
 only the 8 chosen lines are measured on the N samples.  A locked end's solution sets 1 and 2
@@ -36,10 +41,11 @@ from .sequences import parse_sequence
 #: angle.
 SCAN_SAMPLES = (33, 17)
 GRID = (64, 16)
-#: Grid minima per combination that are refined.
+#: Starts per combination (one free angle, two): the best of the grid minima and the
+#: points beside the jumps, and the best beside each angle's jumps.
 STARTS = ((3, 0), (2, 1))
-#: The refinement's levels: samples (at most N) and Newton steps.  The first refines the
-#: STARTS points, the second the better one of each combination.  On more than the last
+#: The refinement's levels: samples (at most N) and rounds.  The first refines the
+#: starts, the second the best of each combination.  On more than the last
 #: level's samples the optimum moves by about 1e-4 rad at most (the sum over t_i tends to
 #: an integral), which changes D by far less than 1e-6 relative, so no level uses N itself.
 LEVELS = ((129, 4), (513, 4))
@@ -53,7 +59,6 @@ SHIFT = 0.05
 EDGE = 1e-6
 #: The compass search's first distance (rad) and its rounds (two free angles).
 COMPASS = (0.02, 18)
-#: Members of the zoom around each start (one free angle).
 #: The zoom around each start (one free angle): its half width (rad), its members'
 #: matrices at most (members times samples), and its members at least and at most.
 ZOOM = (2 * TWO_PI / GRID[0], 1100, 9, 33)
@@ -158,7 +163,6 @@ class _Measure:
             angles = starts[..., None] + steps[..., None] * t[block]
             yield (euler_to_entries(list(angles), self.sequence, self.extrinsic),
                    self.reference[:, None, block], block)
-
 
     def totals(self, starts: np.ndarray, steps: np.ndarray) -> np.ndarray:
         """D (P,) of the lines with start angles and steps (3, P)."""
@@ -271,15 +275,15 @@ def _edges(problem: _Problem, axis: np.ndarray) -> np.ndarray:
     A step of an S way jumps where the difference of its angles is pi, one of an L way
     also where it is 0.  A narrow piece, or D falling towards such a jump, holds no grid
     point, so the scan adds the points EDGE away from the jump on both sides (along the
-    jump's line for two free angles, at the grid's values of the other angle).
+    jump's line for two free angles, at the grid's values of the other angle).  A locked
+    end's family turns both its first and last angle, so both steps move: the first half of
+    the points is the first angle's, the second half the last angle's.
     """
     raw = problem.g0 - problem.u0
     points = []
     for j in (0, 2):
         slope = problem.S[j]
         f = int(np.argmax(np.abs(slope)))
-        if slope[f] == 0.0:
-            continue
         others = np.meshgrid(*([axis] * (problem.free - 1)), indexing='ij')
         others = [o.ravel() for o in others] if others else []
         for jump in (0.0, np.pi):
@@ -295,7 +299,7 @@ def _edges(problem: _Problem, axis: np.ndarray) -> np.ndarray:
 
 
 def _scan(problem: _Problem, measure: _Measure):
-    """Return starting points: free angles (8, STARTS, F) and steps (8, STARTS, 3)."""
+    """Return starting points: free angles (8, K, F) and steps (8, K, 3)."""
     free = problem.free
     size = GRID[free - 1]
     axis = np.arange(size) * (TWO_PI / size)
@@ -319,7 +323,7 @@ def _scan(problem: _Problem, measure: _Measure):
                             totals[:, grid.shape[0]:]], axis=1)
     picks = [np.argsort(score, axis=1, kind='stable')[:, :best]]
     half = (points.shape[0] - grid.shape[0]) // 2
-    for low in (grid.shape[0], grid.shape[0] + half)[:1 if beside == 0 else 2]:
+    for low in (grid.shape[0], grid.shape[0] + half) if beside else ():
         picks.append(low + np.argsort(totals[:, low:low + half], axis=1,
                                       kind='stable')[:, :beside])
     pick = np.concatenate(picks, axis=1)
@@ -560,7 +564,7 @@ def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence
 
 
 def _best_of_each(total: np.ndarray, *arrays):
-    """The rows of ``arrays`` (8 K, ...) of each combination's lowest total."""
+    """Return the rows of ``arrays`` (8 K, ...) of each combination's lowest total."""
     best = np.argmin(total.reshape(8, -1), axis=1) + np.arange(8) * (len(total) // 8)
     return [array[best] for array in arrays]
 
@@ -568,7 +572,7 @@ def _best_of_each(total: np.ndarray, *arrays):
 def _one_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, bounds,
               samples: int):
     """
-    The scan's starts zoomed into and the best of each combination refined, on two levels.
+    Zoom into the scan's starts, then refine the best of each combination on two levels.
 
     Return its free angle (8, 1) and steps (8, 3).
     """
@@ -587,7 +591,7 @@ def _one_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, boun
 def _two_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, bounds,
               samples: int):
     """
-    The scan's starts refined on two levels, the compass search on the first.
+    Refine the scan's starts on two levels, with the compass search on the first.
 
     Return the free angles (8, 2) and steps (8, 3).
     """

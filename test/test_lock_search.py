@@ -36,12 +36,13 @@ LONG = np.array([[way == 'L' for way in name] for name in COMBINATIONS])
 GRID_1D = 2048
 GRID_2D = 128
 #: Relative tolerance (to max(1, best)) of a candidate against the best member, with one
-#: free angle and with two.  The issue asks for 1e-6; the search reaches it in most cells
-#: (README, "The lock search") but not all: on the cases below it comes to 9.6e-4 with one
-#: free angle and 4.9e-3 with two, and these bars hold that with a margin, so a regression
-#: shows.  The grid search it replaced failed 43 of these tests with one free angle (up to
-#: 1.3 above the best) and came to 0.055 with two.
-RTOL = (2e-3, 1e-2)
+#: free angle and with two.  The issue asks for 1e-6.  With one free angle the search meets
+#: it on every case below (the worst is 2.5e-7 of 1760 cells; on random pairs it misses
+#: a few cells, README, "The lock search").  With two it does not: its cases, all at
+#: N = 8, come to 4.9e-3, and this bar holds that with a margin, so a regression shows.
+#: The grid search it replaced failed 43 of these tests with one free angle (up to 1.3
+#: above the best) and came to 0.055 with two.
+RTOL = (1e-6, 1e-2)
 
 
 # --- the oracle ---------------------------------------------------------------------------
