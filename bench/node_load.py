@@ -13,7 +13,8 @@ The node under load, out of process, against the rclpy floor; the realtime strea
 2. The realtime stream at 100 Hz (N = 100, duration 1 s) seen by this process: samples
    received and the inter-arrival jitter |gap - 1/99 s|, alone and while another process
    keeps calling the service (with a tolerance that refuses its plans after planning them in
-   full: a served request would preempt the stream, by design).
+   full: a served request would preempt the stream, by design), with regular boundaries or
+   from the identity (a locked start, the lock search's 9 ms a call).
 3. SIGINT and SIGTERM: status, traceback and time to exit of freshly started nodes.
 
 No assertions on times: it prints figures.  DDS stays on loopback (bench/ros_bench.py).
@@ -56,6 +57,8 @@ IDENTITY = (0.0, 0.0, 0.0, 1.0)
 MODES = {'geodesic': ('geodesic', False), 'ZYZ best of 32': ('ZYZ', False),
          'ZYZ from the identity (locked)': ('ZYZ', True)}
 TARGETS = {'geodesic': 1.1, 'ZYZ best of 32': 1.3, 'ZYZ from the identity (locked)': 1.5}
+#: The realtime stream's loads (section 2).
+LOADS = ('alone', 'another client calling', 'another client calling, locked starts')
 TOPICS = ((PoseArray, 'path', LATCHED), (Float64MultiArray, 'distance', 10),
           (DiagnosticArray, 'report', LATCHED))
 
@@ -115,7 +118,7 @@ def serve_floor(namespace: str, parameterization: str, locked: bool, inside: boo
     return 0
 
 
-def hammer(namespace: str, seconds: float) -> int:
+def hammer(namespace: str, seconds: float, locked: bool) -> int:
     """Child: keep calling the node with requests its tolerance refuses, for ``seconds``."""
     rclpy.init()
     client = Client('hammer')
@@ -125,7 +128,7 @@ def hammer(namespace: str, seconds: float) -> int:
         if not service.wait_for_service(timeout_sec=30.0):
             return 1
         end = time.monotonic() + seconds
-        for request in itertools.cycle(pairs(200, False, seed=11)):
+        for request in itertools.cycle(pairs(200, locked, seed=11)):
             if time.monotonic() > end:
                 break
             request.tolerance = 1e-9
@@ -212,14 +215,16 @@ def listen(namespace: str, runs: int, seconds: float) -> int:
     return 0
 
 
-def stream_runs(runs: int, loaded: bool) -> List[List[float]]:
+def stream_runs(runs: int, load: str) -> List[List[float]]:
     """
     Arrival times of the realtime stream (N = 100, 1 s), alone or beside a hammer.
+
+    ``load`` is one of LOADS: no hammer, or one calling with regular or locked requests.
 
     The listener is a process of its own, not the caller: in the caller, the response (100
     PoseStamped to deserialize) would delay the first samples.
     """
-    namespace = f'/bench_stream_{os.getpid()}_{int(loaded)}'
+    namespace = f'/bench_stream_{os.getpid()}_{LOADS.index(load)}'
     node = start_node(namespace, 'parameterization:=ZYZ', f'samples:={SAMPLES}',
                       'duration:=1.0', 'stream:=realtime')
     children = [subprocess.Popen([sys.executable, __file__, '--listen', namespace,
@@ -231,9 +236,10 @@ def stream_runs(runs: int, loaded: bool) -> List[List[float]]:
         if not service.wait_for_service(timeout_sec=30.0) or \
                 children[0].stdout.readline().strip() != 'ready':
             raise SystemExit('the node or the listener did not come up')
-        if loaded:
-            children.append(subprocess.Popen([sys.executable, __file__, '--hammer', namespace,
-                                              '--seconds', str(1.5 * runs + 3.0)]))
+        if load != 'alone':
+            children.append(subprocess.Popen(
+                [sys.executable, __file__, '--hammer', namespace, '--seconds',
+                 str(1.5 * runs + 3.0)] + (['--locked'] if load == LOADS[2] else [])))
             time.sleep(2.0)  # the hammer's start-up and its first calls
         for request in pairs(runs, False, seed=3):
             if client.call(service, request) is None:
@@ -332,7 +338,7 @@ def main() -> int:
         return serve_floor(args.floor, args.parameterization, args.locked,
                            args.floor_publishes_inside)
     if args.hammer:
-        return hammer(args.hammer, args.seconds)
+        return hammer(args.hammer, args.seconds, args.locked)
     if args.listen:
         return listen(args.listen, args.runs, args.seconds)
     rclpy.init()
@@ -362,13 +368,13 @@ def main() -> int:
                   f'jitter |gap - {period * 1e3:.2f} ms|, target p99 <= 2 ms\n')
             print('| load | samples received | jitter p50 ms | p99 ms | max ms | |')
             print('|---|---|---|---|---|---|')
-            for loaded in (False, True):
-                runs = stream_runs(args.streams, loaded)
+            for load in LOADS:
+                runs = stream_runs(args.streams, load)
                 jitter = [abs(gap - period) for run in runs for gap in np.diff(run).tolist()]
                 got = ', '.join(str(len(run)) for run in runs)
                 p99 = percentile(jitter, 99)
                 met = p99 <= 2e-3 and all(len(run) == SAMPLES for run in runs)
-                print(f'| {"another client calling" if loaded else "alone"} | {got} of '
+                print(f'| {load} | {got} of '
                       f'{SAMPLES} each | {percentile(jitter, 50) * 1e3:.3f} | {p99 * 1e3:.3f} | '
                       f'{max(jitter) * 1e3:.3f} | {"met" if met else "**not met**"} |',
                       flush=True)

@@ -458,9 +458,9 @@ def _zoom(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray
     """
     One free angle: the best of ``points`` members spread over p +- width on p's piece.
 
-    Return p, steps and the spacing.  The norms 1, inf and angle give D kinks that split
-    a basin into minima a few hundredths of a radian apart, which a root of D' from the
-    scan's point would not choose between.
+    Return its free angle (P, 1), steps (P, 3) and D (P,), and the spacing (P,).  The norms
+    1, inf and angle give D kinks that split a basin into minima a few hundredths of a
+    radian apart, which a root of D' from the scan's point would not choose between.
     """
     lo, hi = bounds
     slope = problem.S[:, 0]
@@ -472,8 +472,8 @@ def _zoom(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray
                             trial.reshape(-1, 3).T).reshape(offsets.shape)
     pick = np.argmin(totals, axis=0)
     rows = np.arange(len(p))
-    return (trial_p[pick, rows][:, None], trial[pick, rows],
-            np.full(len(p), 2.0 * width / (points - 1)), totals[pick, rows])
+    return (trial_p[pick, rows][:, None], trial[pick, rows], totals[pick, rows],
+            np.full(len(p), 2.0 * width / (points - 1)))
 
 
 def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
@@ -578,9 +578,9 @@ def _one_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, boun
     """
     level = measure(LEVELS[0][0])
     points = int(np.clip(ZOOM[1] // level.t.size, *ZOOM[2:]))
-    p, steps, spacing, total = _zoom(problem, level, p, steps, bounds, ZOOM[0], points)
+    p, steps, total, spacing = _zoom(problem, level, p, steps, bounds, ZOOM[0], points)
     p, steps, spacing, lo, hi = _best_of_each(total, p, steps, spacing, *bounds)
-    p, steps, spacing, _ = _zoom(problem, level, p, steps, (lo, hi), spacing[0], ZOOM[2])
+    p, steps, _, spacing = _zoom(problem, level, p, steps, (lo, hi), spacing[0], ZOOM[2])
     p, steps, _ = _bracket(problem, level, p, steps, (lo, hi), spacing, LEVELS[0][1])
     if samples > level.t.size:
         p, steps, _ = _bracket(problem, measure(LEVELS[1][0]), p, steps, (lo, hi),

@@ -5,13 +5,15 @@ Only an adapter: the planner (:mod:`so3_interp.planner`) does validation, the ch
 samples, their timing and rates; :mod:`so3_interp.node_params` and
 :mod:`so3_interp.node_plan` hold the parameter rules, frames, stamps and the stream
 schedule.  The service callback answers first; the topics are published right after, from a
-guard condition, so they never delay the response.
+guard condition, so they never delay the response.  The realtime stream publishes from a
+thread of its own (:class:`Stream`), so a request being planned does not hold it up.
 """
 
 import array
 from collections import deque
 from dataclasses import dataclass
-from typing import Any, Deque, List, Optional, Tuple
+import threading
+from typing import Any, Callable, Deque, List, Optional, Tuple
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import (PoseArray, PoseStamped, QuaternionStamped, Transform, Twist,
@@ -21,6 +23,8 @@ import numpy as np
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
 import rclpy
+from rclpy.clock import Clock
+from rclpy.context import Context
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.logging import get_logger
@@ -183,8 +187,7 @@ class Interpolator(Node):
         self._rates: List[Vector3Stamped] = []  # omega of each pose, for the stream
         self._fresh: Optional[Answer] = None
         self._reports: Deque[Tuple[Plan, Header]] = deque()
-        self._stream_timer = None
-        self._stream: Optional[Tuple[Schedule, int]] = None
+        self._stream: Optional[Stream] = None
         # Added before declaring, so overrides from -p or a params file are checked too.
         self.add_pre_set_parameters_callback(self._canonical_parameters)
         self.add_on_set_parameters_callback(self._check_parameters)
@@ -260,7 +263,8 @@ class Interpolator(Node):
         else:
             result = refusal(reason)
         if result.ok:
-            # A new plan preempts the running stream (a refused request leaves it running).
+            # A new plan preempts the running stream (a refused request leaves it running);
+            # its samples are refilled once the stream's thread has ended.
             self._stop_stream()
             # tau_i = t_i T: the timing's samples are uniform in time too.
             secs, nanosecs = stamps(t0, result.t, result.duration)
@@ -293,28 +297,66 @@ class Interpolator(Node):
             for index in range(len(self._poses)):
                 self._publish_sample(index)
         else:
-            schedule = Schedule(answer.plan.t, answer.plan.duration)
-            self._stream = (schedule, self.get_clock().now().nanoseconds)
-            self._stream_timer = self.create_timer(schedule.tick, self._tick)
-            self._tick()
-
-    def _tick(self) -> None:
-        schedule, started = self._stream
-        elapsed = (self.get_clock().now().nanoseconds - started) / NS_PER_S
-        for index in schedule.due(elapsed):
-            self._publish_sample(index)
-        if schedule.done:
-            self._stop_stream()
+            self._stream = Stream(Schedule(answer.plan.t, answer.plan.duration),
+                                  self.get_clock(), self._publish_sample, self.context)
 
     def _publish_sample(self, index: int) -> None:
         self._orientation.publish(quaternion_message(self._poses[index]))
         self._angular_velocity.publish(self._rates[index])
 
     def _stop_stream(self) -> None:
-        if self._stream_timer is not None:
-            self.destroy_timer(self._stream_timer)
-            self._stream_timer = None
+        if self._stream is not None:
+            self._stream.stop()
             self._stream = None
+
+    def destroy_node(self) -> None:
+        """Stop the stream, then destroy the node."""
+        self._stop_stream()
+        super().destroy_node()
+
+
+class Stream:
+    """
+    A realtime stream: a thread of its own publishes each sample at its time.
+
+    ``publish`` publishes sample i; the samples it reads must stay as they are until
+    :meth:`stop` has returned.  The executor's one thread would hold a sample back for as
+    long as a service callback runs (the lock search's 9 ms at N = 100, seconds for
+    100,000 samples); here only the GIL is shared.
+    """
+
+    def __init__(self, schedule: Schedule, clock: Clock, publish: Callable[[int], None],
+                 context: Context) -> None:
+        self._schedule, self._clock, self._publish = schedule, clock, publish
+        self._context = context
+        self._stopped = threading.Event()
+        self._started = clock.now().nanoseconds
+        self._thread = threading.Thread(target=self._run, name='so3_interp stream',
+                                        daemon=True)
+        self._thread.start()
+
+    def _elapsed(self) -> float:
+        return (self._clock.now().nanoseconds - self._started) / NS_PER_S
+
+    def _run(self) -> None:
+        schedule = self._schedule
+        while True:
+            for index in schedule.due(self._elapsed()):
+                if self._stopped.is_set():
+                    return
+                try:
+                    self._publish(index)
+                except Exception:
+                    if self._context.ok():
+                        raise
+                    return  # Ctrl-C or SIGTERM shut the context down under the stream
+            if schedule.done or self._stopped.wait(schedule.until_next(self._elapsed())):
+                return
+
+    def stop(self) -> None:
+        """Stop publishing; return when the thread has ended."""
+        self._stopped.set()
+        self._thread.join()
 
 
 def spin(executor: Executor) -> None:

@@ -10,8 +10,8 @@ import numpy as np
 
 from .planner import Plan
 
-#: The realtime stream's timer never ticks faster than this (s); a tick publishes every
-#: sample that is due, so a faster sample rate still ends on time.
+#: The realtime stream never waits less than this between wake-ups (s); a wake-up
+#: publishes every sample that is due, so a faster sample rate still ends on time.
 MIN_TICK = 0.001
 NS_PER_S = 1_000_000_000
 
@@ -48,20 +48,25 @@ class Schedule:
     """
     Which samples of a realtime stream are due: sample i at t_i * duration after the start.
 
-    :meth:`due` hands out each index once, in order; ``tick`` is the timer period, the
-    sample period duration / (N - 1) but no shorter than :data:`MIN_TICK`.
+    :meth:`due` hands out each index once, in order; :meth:`until_next` says how long to
+    wait for the next one.
     """
 
     def __init__(self, t: np.ndarray, duration: float) -> None:
         self._offsets = np.asarray(t, dtype=np.float64) * duration
         self._next = 0
-        self.tick = max(duration / (len(self._offsets) - 1), MIN_TICK)
 
     def due(self, elapsed: float) -> range:
         """Return the indices not yet handed out whose time is at most ``elapsed`` seconds."""
         last = int(np.searchsorted(self._offsets, elapsed + 1e-9, side='right'))
         start, self._next = self._next, max(self._next, last)
         return range(start, self._next)
+
+    def until_next(self, elapsed: float) -> float:
+        """Return the seconds from ``elapsed`` to the next sample's time, at least MIN_TICK."""
+        if self.done:
+            return MIN_TICK
+        return max(float(self._offsets[self._next]) - elapsed, MIN_TICK)
 
     @property
     def done(self) -> bool:

@@ -24,7 +24,8 @@ from scipy.spatial.transform import Rotation, Slerp
 from so3_interp import compare
 from so3_interp.euler import solve_euler
 from so3_interp.geodesic import relative_rotation_vector
-from so3_interp.lock_search import _Measure, _Problem
+from so3_interp.lines import LONG_WAY
+from so3_interp.lock_search import _Measure, _Problem, _way_bounds, _zoom
 
 TWO_PI = 2.0 * np.pi
 SEQUENCES = ('XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX', 'XYX', 'XZX', 'YXY', 'YZY', 'ZXZ', 'ZYZ')
@@ -695,3 +696,30 @@ def test_the_search_differentiates_d_exactly(sequence, extrinsic, both, norm):
                    for g in range(problem.free)]
             np.testing.assert_allclose(hessian[:, f], np.stack(row, axis=-1), rtol=1e-3,
                                        atol=1e-4 * (1 + total.max()))
+
+
+@pytest.mark.parametrize('sequence', ['ZYZ', 'XZY'])
+@pytest.mark.parametrize('norm', ['1', 'angle'])
+def test_the_zoom_keeps_to_the_piece_and_never_loses(sequence, norm):
+    """The zoom's member is on its start's piece, with its own D, no worse than the start's."""
+    rng = rng_for('zoom', sequence, norm)
+    start = scipy_matrix(locked_angles(lock_values(sequence)[1], rng), sequence, False)
+    goal = scipy_matrix(rng.uniform(0.3, 1.2, 3), sequence, False)
+    sets, lock = solve_euler(np.stack([start, goal]), sequence, False)
+    problem = _Problem([sets[0], sets[1]], [type(lock)(*(f[e] for f in lock)) for e in (0, 1)])
+    measure = _Measure(problem, sequence, False, np.linspace(0.0, 1.0, 30),
+                       (start, relative_rotation_vector(start, goal)), norm)
+    p = rng.uniform(0.0, TWO_PI, (8, 1))
+    steps = problem.wrapped_steps(p)[np.arange(8), np.arange(8)]  # one combination each
+    bounds = _way_bounds(steps, LONG_WAY)
+    before = measure.totals(problem.starts(p).T, steps.T)
+    for width in (0.3, 2.0):  # within the piece, and past its ends
+        zoomed, zoomed_steps, total, spacing = _zoom(problem, measure, p, steps, bounds,
+                                                     width, 9)
+        assert np.all(total <= before)
+        np.testing.assert_allclose(total, measure.totals(problem.starts(zoomed).T,
+                                                         zoomed_steps.T), rtol=1e-12)
+        assert np.all((zoomed_steps >= bounds[0]) & (zoomed_steps <= bounds[1]))
+        np.testing.assert_allclose(zoomed_steps, steps + (zoomed - p) @ problem.S.T,
+                                   atol=1e-12)
+        assert np.allclose(spacing, width / 4)

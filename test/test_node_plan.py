@@ -49,11 +49,14 @@ def test_stamps_of_a_long_stream_stay_exact():
 
 def test_schedule_hands_out_each_sample_once_on_time():
     schedule = Schedule(np.linspace(0.0, 1.0, 11), 1.0)
-    assert schedule.tick == pytest.approx(0.1)
     assert list(schedule.due(0.0)) == [0]
+    assert schedule.until_next(0.0) == pytest.approx(0.1)
     assert list(schedule.due(0.05)) == []
+    assert schedule.until_next(0.05) == pytest.approx(0.05)
     assert list(schedule.due(0.1)) == [1]
     assert list(schedule.due(0.35)) == [2, 3]
+    assert schedule.until_next(0.35) == pytest.approx(0.05)
+    assert schedule.until_next(0.5) == MIN_TICK  # late: wake up soon, not at once
     assert not schedule.done
     assert list(schedule.due(0.2)) == []  # time going back hands out nothing twice
     assert list(schedule.due(5.0)) == list(range(4, 11))
@@ -61,8 +64,11 @@ def test_schedule_hands_out_each_sample_once_on_time():
     assert list(schedule.due(6.0)) == []
 
 
-def test_schedule_tick_is_never_shorter_than_min_tick():
+def test_schedule_waits_are_never_shorter_than_min_tick():
     schedule = Schedule(np.linspace(0.0, 1.0, 100_000), 1.0)
-    assert schedule.tick == MIN_TICK
-    assert len(schedule.due(0.5)) == 50_000  # one tick catches up with every due sample
-    assert Schedule(np.linspace(0.0, 1.0, 2), 3.0).tick == 3.0
+    assert list(schedule.due(0.0)) == [0]
+    assert schedule.until_next(0.0) == MIN_TICK  # the next sample is 1e-5 s away
+    assert len(schedule.due(0.5)) == 49_999  # one wake-up catches up with every due sample
+    slow = Schedule(np.linspace(0.0, 1.0, 2), 3.0)
+    assert list(slow.due(0.0)) == [0] and slow.until_next(0.0) == 3.0
+    assert list(slow.due(3.0)) == [1] and slow.done and slow.until_next(3.0) == MIN_TICK

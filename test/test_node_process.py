@@ -176,6 +176,32 @@ def test_two_clients_calling_at_once_get_their_own_answers(start_node, context):
         other.destroy_node()
 
 
+def test_stream_runs_beside_planned_requests_and_a_served_one_preempts_it(start_node):
+    # The stream publishes from a thread of its own (so3_interp.node.Stream).
+    ros = start_node('-p', 'parameterization:=ZYZ', '-p', 'samples:=21', '-p',
+                     'duration:=1.0', '-p', 'stream:=realtime')
+    stream = ros.subscribe(QuaternionStamped, 'orientation')
+    first = ros.call(request(stamp=(1000, 0))).plan.poses
+    # Planned in full from a locked start, then refused by the tolerance: the stream goes on.
+    for goal in (THESIS_GOAL, zyz_degrees(10, 20, 30), zyz_degrees(70, 150, 80)):
+        refused = ros.call(request(start=(0.0, 0.0, 0.0, 1.0), goal=goal, tolerance=1e-9))
+        assert refused.plan.poses == []
+    assert ros.spin_until(lambda: len(stream) == 21, timeout=10.0)
+    assert [stamp_ns(m.header) for m in stream] == [stamp_ns(p.header) for p in first]
+    ros.call(request(stamp=(2000, 0)))
+    assert ros.spin_until(lambda: len(stream) >= 24, timeout=10.0)
+    second = ros.call(request(start=THESIS_GOAL, goal=THESIS_START, stamp=(3000, 0))).plan.poses
+    assert ros.spin_until(lambda: sum(m.header.stamp.sec >= 3000 for m in stream) == 21,
+                          timeout=10.0)
+    ros.spin_for(0.3)
+    later = [m.header.stamp.sec >= 3000 for m in stream[21:]]
+    switched = later.index(True)
+    assert 3 <= switched < 21, 'the second stream was not cut short'
+    assert all(later[switched:]), 'the second stream went on after the third began'
+    assert [stamp_ns(m.header) for m in stream[21 + switched:]] == \
+        [stamp_ns(p.header) for p in second]
+
+
 # --- shutdown ----------------------------------------------------------------------------
 
 @pytest.mark.parametrize('signum', [signal.SIGINT, signal.SIGTERM])
