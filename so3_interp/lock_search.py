@@ -62,6 +62,11 @@ COMPASS = (0.02, 18)
 #: The zoom around each start (one free angle): its half width (rad), its members'
 #: matrices at most (members times samples), and its members at least and at most.
 ZOOM = (2 * TWO_PI / GRID[0], 1100, 9, 33)
+#: The squared Frobenius distance, the search's own norm for finding where a line follows
+#: the geodesic (:func:`_two_free`).
+SQUARED = 'fro squared'
+#: Its Newton steps towards a vertex.
+VERTEX_STEPS = 4
 #: Samples per block of the evaluation, to bound the memory of the derivatives.
 BLOCK = 1024
 #: Below this, sin(angle) is taken as 0 and the angle norms' derivatives as 0 (a sample
@@ -218,8 +223,9 @@ def _norm(entries: np.ndarray, reference: np.ndarray, norm: str) -> np.ndarray:
         angle = relative_angle(from_entries(reference), from_entries(entries))
         return angle if norm == 'angle' else 2.0 * np.sin(0.5 * angle)
     diff = entries - reference
-    if norm == 'fro':
-        return np.sqrt(np.sum(diff * diff, axis=0))
+    if norm in ('fro', SQUARED):
+        squared = np.sum(diff * diff, axis=0)
+        return squared if norm == SQUARED else np.sqrt(squared)
     return np.max(_sums(diff, norm), axis=0)
 
 
@@ -242,6 +248,10 @@ def _norm_derivatives(entries: np.ndarray, reference: np.ndarray, first: List[np
                 [np.sum(weights * e, axis=0) for e in second])
     free = len(first)
     pairs = [(f, g) for f in range(free) for g in range(f, free)]
+    if norm == SQUARED:
+        return (np.sum(diff * diff, axis=0), [2.0 * np.sum(diff * e, axis=0) for e in first],
+                [2.0 * np.sum(first[f] * first[g] + diff * e, axis=0)
+                 for (f, g), e in zip(pairs, second)])
     if norm == 'fro':
         d = np.sqrt(np.sum(diff * diff, axis=0))
         inverse = np.where(d > TINY, 1.0 / np.maximum(d, TINY), 0.0)
@@ -552,8 +562,8 @@ def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence
     problem = _Problem(sets, locks)
     free = problem.free
 
-    def measure(samples: int) -> _Measure:
-        return _Measure(problem, sequence, extrinsic, _level(t, samples), geodesic, norm)
+    def measure(samples: int, own_norm: str = norm) -> _Measure:
+        return _Measure(problem, sequence, extrinsic, _level(t, samples), geodesic, own_norm)
 
     p, steps = _scan(problem, measure(SCAN_SAMPLES[free - 1]))
     p, steps = p.reshape(-1, free), steps.reshape(-1, 3)
@@ -593,13 +603,21 @@ def _two_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, boun
     """
     Refine the scan's starts on two levels, with the compass search on the first.
 
-    Return the free angles (8, 2) and steps (8, 3).
+    Return the free angles (8, 2) and steps (8, 3).  Where a member's line can follow the
+    geodesic, D is a cone around it (every d_i vanishes there), which the compass search
+    only creeps towards; the squared Frobenius distance is smooth there, and Newton's steps
+    on it reach the vertex, so each combination also tries where those lead.
     """
     level = measure(LEVELS[0][0])
     p, steps, total = _refine(problem, level, p, steps, bounds,
                               np.full(len(p), TWO_PI / GRID[1]), LEVELS[0][1])
     p, steps, total, lo, hi = _best_of_each(total, p, steps, total, *bounds)
     p, steps, total = _compass(problem, level, p, steps, (lo, hi), total)
+    vertex, vertex_steps, _ = _refine(problem, measure(LEVELS[0][0], SQUARED), p, steps,
+                                      (lo, hi), np.full(len(p), COMPASS[0]), VERTEX_STEPS)
+    closer = level.totals(problem.starts(vertex).T, vertex_steps.T) < total
+    p = np.where(closer[:, None], vertex, p)
+    steps = np.where(closer[:, None], vertex_steps, steps)
     if samples > level.t.size:
         p, steps, _ = _refine(problem, measure(LEVELS[1][0]), p, steps, (lo, hi),
                               np.full(len(p), SHIFT), LEVELS[1][1])
