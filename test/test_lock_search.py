@@ -624,6 +624,34 @@ def test_identity_start_and_a_pure_yaw_goal(sequence, extrinsic):
     check_locked(sequence, extrinsic, np.eye(3), goal, samples=8 if sequence[0] == 'Z' else 12)
 
 
+@pytest.mark.parametrize('sequence', ABA)
+@pytest.mark.parametrize('samples', [8, 100, 1000])
+def test_a_line_that_can_follow_the_geodesic_does(sequence, samples):
+    """
+    Reach total 0 where a line can follow the geodesic, at the vertex of D's cone.
+
+    From R_A(a) (middle angle 0) to R_A(b) R_B(pi) (middle angle pi) both ends are locked.
+    R_B(pi) reverses the A axis, so the goal is R_A(a) R_A(d) R_B(pi) R_A(-d) with d half of
+    b - a: the start turned by pi about R_A(d) e_B.  The geodesic is therefore the Euler line
+    (a + d, pi t, -d), the family member of both ends with the outer angles fixed, and its
+    total is 0; any other member's is not.
+    """
+    rng = rng_for('cone', sequence, samples)
+    a, b = rng.uniform(0.0, TWO_PI, 2)
+    start = Rotation.from_euler(sequence[0], a).as_matrix()
+    goal = Rotation.from_euler(sequence[:2], [b, np.pi]).as_matrix()
+    c = compare(start, goal, sequence, samples=samples)
+    assert c.start_lock.singular and c.goal_lock.singular
+    assert c.best.total < 1e-12 * samples, c.best.total
+    # A shortest path (about either of the axes +-v of a half turn): pi t from the start and
+    # pi (1 - t) from the goal.
+    _, matrices = c.path(c.best)
+    t = np.linspace(0.0, 1.0, samples)
+    for end, angle in ((start, np.pi * t), (goal, np.pi * (1.0 - t))):
+        turned = Rotation.from_matrix(np.swapaxes(matrices, -1, -2) @ end).magnitude()
+        np.testing.assert_allclose(turned, angle, atol=1e-7)
+
+
 @pytest.mark.parametrize('sequence', ['ZYZ', 'XYX'])
 def test_identity_start_and_the_issues_goal(sequence):
     goal = Rotation.from_euler('ZYX', [40.0, 20.0, -30.0], degrees=True).as_matrix()
