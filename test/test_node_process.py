@@ -67,12 +67,36 @@ def finish(process: subprocess.Popen, timeout: float = 30.0) -> Tuple[str, str]:
             process.communicate()
 
 
+#: How long a new client lets discovery settle before its first call (s), and how long that
+#: call waits before it asks again.
+SETTLE = 0.25
+FIRST_ANSWER = 5.0
+
+
 class Client(Harness):
     """Harness's client side, talking to a node in another process."""
 
     def connect(self, timeout: float = 30.0) -> None:
         self._service = self.client.create_client(GetPlan, self.topic('interpolate'))
         assert self._service.wait_for_service(timeout_sec=timeout), 'the node did not come up'
+        self.spin_for(SETTLE)
+        self._fresh = True
+
+    def call(self, message: GetPlan.Request) -> GetPlan.Response:
+        """
+        Call the node; the first call after connecting asks a second time if need be.
+
+        wait_for_service sees the node's request reader, but the node's response writer may
+        not have matched this new client yet: rmw_fastrtps then waits 100 ms and drops the
+        response (rmw_fastrtps#390 and #467), which a loaded machine's discovery can take
+        even after SETTLE.  A client asks again; the node must answer that.
+        """
+        if self._fresh:
+            self._fresh = False
+            future = self.call_async(message)
+            if self.spin_until(future.done, timeout=FIRST_ANSWER):
+                return future.result()
+        return super().call(message)
 
 
 def namespace_of(test) -> str:
