@@ -27,6 +27,7 @@ a line through the same matrices, so all four transitions share these 8 optima
 (:func:`locked_candidates`).
 """
 
+import copy
 from typing import List, Sequence, Tuple
 
 import numpy as np
@@ -159,6 +160,12 @@ class _Measure:
         # theta_1 turns the left factor intrinsic, the right one extrinsic; theta_3 the other.
         self.first = _operator('XYZ'.index(sequence[0]), not extrinsic)
         self.last = _operator('XYZ'.index(sequence[2]), extrinsic)
+
+    def in_norm(self, norm: str) -> '_Measure':
+        """Return this measure in another norm: the same times, reference and operators."""
+        other = copy.copy(self)
+        other.norm = norm
+        return other
 
     def _blocks(self, starts: np.ndarray, steps: np.ndarray):
         """Yield the lines' entries (9, P, B), the reference (9, 1, B) and the block."""
@@ -468,7 +475,7 @@ def _zoom(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray
     """
     One free angle: the best of ``points`` members spread over p +- width on p's piece.
 
-    Return its free angle (P, 1), steps (P, 3) and D (P,), and the spacing (P,).  The norms
+    Return its free angle (P, 1), steps (P, 3) and D (P,), and the spacing.  The norms
     1, inf and angle give D kinks that split a basin into minima a few hundredths of a
     radian apart, which a root of D' from the scan's point would not choose between.
     """
@@ -483,7 +490,7 @@ def _zoom(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray
     pick = np.argmin(totals, axis=0)
     rows = np.arange(len(p))
     return (trial_p[pick, rows][:, None], trial[pick, rows], totals[pick, rows],
-            np.full(len(p), 2.0 * width / (points - 1)))
+            2.0 * width / (points - 1))
 
 
 def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
@@ -562,8 +569,8 @@ def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence
     problem = _Problem(sets, locks)
     free = problem.free
 
-    def measure(samples: int, own_norm: str = norm) -> _Measure:
-        return _Measure(problem, sequence, extrinsic, _level(t, samples), geodesic, own_norm)
+    def measure(samples: int) -> _Measure:
+        return _Measure(problem, sequence, extrinsic, _level(t, samples), geodesic, norm)
 
     p, steps = _scan(problem, measure(SCAN_SAMPLES[free - 1]))
     p, steps = p.reshape(-1, free), steps.reshape(-1, 3)
@@ -589,9 +596,10 @@ def _one_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, boun
     level = measure(LEVELS[0][0])
     points = int(np.clip(ZOOM[1] // level.t.size, *ZOOM[2:]))
     p, steps, total, spacing = _zoom(problem, level, p, steps, bounds, ZOOM[0], points)
-    p, steps, spacing, lo, hi = _best_of_each(total, p, steps, spacing, *bounds)
-    p, steps, _, spacing = _zoom(problem, level, p, steps, (lo, hi), spacing[0], ZOOM[2])
-    p, steps, _ = _bracket(problem, level, p, steps, (lo, hi), spacing, LEVELS[0][1])
+    p, steps, lo, hi = _best_of_each(total, p, steps, *bounds)
+    p, steps, _, spacing = _zoom(problem, level, p, steps, (lo, hi), spacing, ZOOM[2])
+    p, steps, _ = _bracket(problem, level, p, steps, (lo, hi), np.full(len(p), spacing),
+                           LEVELS[0][1])
     if samples > level.t.size:
         p, steps, _ = _bracket(problem, measure(LEVELS[1][0]), p, steps, (lo, hi),
                                np.full(len(p), SHIFT), LEVELS[1][1])
@@ -613,8 +621,8 @@ def _two_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, boun
                               np.full(len(p), TWO_PI / GRID[1]), LEVELS[0][1])
     p, steps, total, lo, hi = _best_of_each(total, p, steps, total, *bounds)
     p, steps, total = _compass(problem, level, p, steps, (lo, hi), total)
-    vertex, vertex_steps, _ = _refine(problem, measure(LEVELS[0][0], SQUARED), p, steps,
-                                      (lo, hi), np.full(len(p), COMPASS[0]), VERTEX_STEPS)
+    vertex, vertex_steps, _ = _refine(problem, level.in_norm(SQUARED), p, steps, (lo, hi),
+                                      np.full(len(p), COMPASS[0]), VERTEX_STEPS)
     closer = level.totals(problem.starts(vertex).T, vertex_steps.T) < total
     p = np.where(closer[:, None], vertex, p)
     steps = np.where(closer[:, None], vertex_steps, steps)

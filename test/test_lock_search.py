@@ -750,4 +750,4 @@ def test_the_zoom_keeps_to_the_piece_and_never_loses(sequence, norm):
         assert np.all((zoomed_steps >= bounds[0]) & (zoomed_steps <= bounds[1]))
         np.testing.assert_allclose(zoomed_steps, steps + (zoomed - p) @ problem.S.T,
                                    atol=1e-12)
-        assert np.allclose(spacing, width / 4)
+        assert spacing == pytest.approx(width / 4)
