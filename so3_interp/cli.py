@@ -21,7 +21,7 @@ from .cli_args import (add_boundaries, boundary, check_output, euler_sequence, P
 from .compare import compare, MAX_SAMPLES, PARAMETERIZATIONS
 from .lines import COMBINATIONS, TRANSITIONS
 from .metrics import NORMS
-from .near_lock import LOCK_TOLERANCE, MAX_LOCK_TOLERANCE
+from .near_lock import check_lock_tolerance, LOCK_TOLERANCE, MAX_LOCK_TOLERANCE
 from .planner import plan, PlanRequest
 from .quaternions import quaternion_from_matrix
 from .sequences import SEQUENCES
@@ -106,21 +106,14 @@ def _ends(args: argparse.Namespace, sequence: Optional[str], why: str):
     return matrices, kinds
 
 
-def _lock_tolerance_of(args: argparse.Namespace) -> float:
-    value = args.lock_tolerance
-    if not 0.0 <= value <= MAX_LOCK_TOLERANCE:  # NaN too
-        raise ValueError(f'--lock-tolerance must be radians in [0, {MAX_LOCK_TOLERANCE:g}],'
-                         f' got {value:g}')
-    return value
-
-
 def run_compare(args: argparse.Namespace) -> str:
     """Compare all 32 candidates of --sequence; return the text to print."""
     samples = _samples(args)
     _prepare_plot(args)
     (start, goal), kinds = _ends(args, args.sequence, 'name their sequence with --sequence')
+    tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
     comparison = compare(start, goal, args.sequence, samples, args.norm,
-                         lock_tolerance=_lock_tolerance_of(args))
+                         lock_tolerance=tolerance)
     alternatives = {name: compare(start, goal, name, samples, args.norm).best.total
                     for name in ('rotation_vector', 'quaternion')}
     document = cli_format.comparison_document(comparison, kinds, alternatives, args.degrees)
@@ -153,12 +146,13 @@ def run_path(args: argparse.Namespace) -> str:
     why = (f'say in which sequence with --sequence (one of {", ".join(SEQUENCES)});'
            f' --parameterization {args.parameterization} has none of its own')
     (start, goal), _ = _ends(args, sequence, why)
+    tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
     result = plan(PlanRequest(
         start=quaternion_from_matrix(start), goal=quaternion_from_matrix(goal),
         parameterization=args.parameterization, combination=args.combination,
         transition=args.transition, samples=samples, norm=args.norm, timing=args.timing,
         duration=args.duration, max_angular_velocity=limits[0],
-        max_angular_acceleration=limits[1], lock_tolerance=_lock_tolerance_of(args)))
+        max_angular_acceleration=limits[1], lock_tolerance=tolerance))
     if not result.ok:
         raise ValueError(result.message)
     candidate = result.comparison.select(args.transition, args.combination)

@@ -27,13 +27,13 @@ LOCK_TOLERANCE = 1e-6
 MAX_LOCK_TOLERANCE = 0.01
 
 
-def check_lock_tolerance(value) -> float:
-    """Validate a lock tolerance: a real number of radians in [0, MAX_LOCK_TOLERANCE]."""
+def check_lock_tolerance(value, name: str = 'lock_tolerance') -> float:
+    """Validate a lock tolerance, called ``name`` in errors: radians in [0, MAX_LOCK_TOLERANCE]."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
-        raise ValueError(f'lock_tolerance must be a number of radians, got {describe(value)}')
-    tolerance = float(exact(value, 'lock_tolerance', ()))
+        raise ValueError(f'{name} must be a number of radians, got {describe(value)}')
+    tolerance = float(exact(value, name, ()))
     if not 0.0 <= tolerance <= MAX_LOCK_TOLERANCE:
-        raise ValueError(f'lock_tolerance must be in [0, {MAX_LOCK_TOLERANCE:g}] rad, got'
+        raise ValueError(f'{name} must be in [0, {MAX_LOCK_TOLERANCE:g}] rad, got'
                          f' {tolerance!r}')
     return tolerance
 
