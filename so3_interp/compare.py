@@ -158,7 +158,7 @@ class Comparison:
     def _line_path(self) -> np.ndarray:
         if self.sampled_line is not None:
             return self.sampled_line
-        return _line(self.parameterization, self.start, self.goal, self.t)
+        return straight_line(self.parameterization, self.start, self.goal, self.t)
 
     def path(self, candidate: Candidate):
         """Angles (N, 3) or None, and matrices (N, 3, 3), of ``candidate``'s sampled path."""
@@ -170,8 +170,9 @@ class Comparison:
         return None, self._line_path
 
 
-def _line(parameterization: str, start, goal, t) -> np.ndarray:
-    """Matrices along the straight line of ``rotation_vector`` or ``quaternion``."""
+def straight_line(parameterization: str, start: np.ndarray, goal: np.ndarray,
+                  t: np.ndarray) -> np.ndarray:
+    """Return the matrices along the straight line of ``rotation_vector`` or ``quaternion``."""
     if parameterization == 'rotation_vector':
         return rotation_vector_line(start, goal, t)
     return quaternion_line(start, goal, t)
@@ -268,7 +269,7 @@ def compare_rotations(start: np.ndarray, goal: np.ndarray, parameterization: str
             # d = ||R - R_geo|| of an array against itself is 0 in every norm, exactly.
             matrices, distances = reference, np.zeros((1, t.size))
         else:
-            matrices = _line(parameterization, start, goal, t)
+            matrices = straight_line(parameterization, start, goal, t)
             distances = distance(matrices, reference, norm)[None]
         return Comparison(start_sets=None, goal_sets=None, start_lock=None, goal_lock=None,
                           starts=None, steps=None, distances=distances,

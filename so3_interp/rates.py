@@ -24,9 +24,9 @@ from typing import Optional, Tuple
 import numpy as np
 
 from .axis_angle import log_rotation
-from .compare import Candidate, Comparison
+from .compare import Candidate, Comparison, straight_line
 from .geodesic import geodesic_path
-from .lines import euler_line, quaternion_line, rotation_vector_line
+from .lines import euler_line
 from .quaternions import quaternion_from_rotation
 from .rotations import elementary
 from .sequences import parse_sequence
@@ -129,6 +129,4 @@ def candidate_path(comparison: Comparison, candidate: Candidate,
         return euler_line(candidate.start, candidate.step, s, name, comparison.extrinsic)
     if name == 'geodesic':
         return None, geodesic_path(comparison.start, comparison.rotation_vector, s)
-    if name == 'rotation_vector':
-        return None, rotation_vector_line(comparison.start, comparison.goal, s)
-    return None, quaternion_line(comparison.start, comparison.goal, s)
+    return None, straight_line(name, comparison.start, comparison.goal, s)
