@@ -74,6 +74,13 @@ def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
     return result
 
 
+def _resize(messages: list, size: int, make: Callable[[], Any]) -> list:
+    """Cut ``messages`` to ``size`` in place, or extend it with new ``make()`` ones."""
+    del messages[size:]
+    messages.extend(make() for _ in range(size - len(messages)))
+    return messages
+
+
 def fill_poses(poses: List[PoseStamped], result: Plan, frame: str, secs: List[int],
                nanosecs: List[int]) -> List[PoseStamped]:
     """
@@ -82,8 +89,7 @@ def fill_poses(poses: List[PoseStamped], result: Plan, frame: str, secs: List[in
     Filling messages in place costs a fifth of building new ones (for 100 poses 0.12 ms
     against 0.57 ms), and the node answers every request with N of them.
     """
-    del poses[len(secs):]
-    poses.extend(PoseStamped() for _ in range(len(secs) - len(poses)))
+    _resize(poses, len(secs), PoseStamped)
     for message, (x, y, z, w), (px, py, pz), sec, nanosec in zip(
             poses, result.quaternions.tolist(), result.positions.tolist(), secs, nanosecs):
         header = message.header
@@ -113,8 +119,7 @@ def _set_vector(vector: Vector3, values: List[float]) -> None:
 def fill_rates(messages: List[Vector3Stamped], poses: List[PoseStamped],
                omega: np.ndarray) -> List[Vector3Stamped]:
     """Write the ~/angular_velocity messages in place: omega (rad/s) with each pose's stamp."""
-    del messages[len(poses):]
-    messages.extend(Vector3Stamped() for _ in range(len(poses) - len(messages)))
+    _resize(messages, len(poses), Vector3Stamped)
     for message, pose, values in zip(messages, poses, omega.tolist()):
         message.header = pose.header
         _set_vector(message.vector, values)
@@ -133,12 +138,8 @@ def fill_trajectory(message: MultiDOFJointTrajectory, result: Plan, header: Head
     """
     message.header = header
     message.joint_names = [joint]
-    points = message.points
-    size = len(result.t)
-    del points[size:]
-    points.extend(MultiDOFJointTrajectoryPoint(
-        transforms=[Transform()], velocities=[Twist()], accelerations=[Twist()])
-        for _ in range(size - len(points)))
+    points = _resize(message.points, len(result.t), lambda: MultiDOFJointTrajectoryPoint(
+        transforms=[Transform()], velocities=[Twist()], accelerations=[Twist()]))
     secs, nanosecs = stamps(0, result.t, result.duration)
     for point, (x, y, z, w), position, velocity, acceleration, omega, alpha, sec, nanosec in zip(
             points, result.quaternions.tolist(), result.positions.tolist(),
