@@ -35,7 +35,8 @@ import numpy as np
 from .euler import euler_to_entries, GimbalLock, normalize_angles, TWO_PI
 from .geodesic import geodesic_entries
 from .lines import GOAL_ROWS, LONG_WAY, measure_euler_lines, short_and_long, START_ROWS
-from .rotations import from_entries, relative_angle
+from .metrics import entries_distance
+from .rotations import entries_relative_angle
 from .sequences import parse_sequence
 
 #: Samples of the grid scan (one free angle, two; at most N) and the grid's size per free
@@ -43,8 +44,10 @@ from .sequences import parse_sequence
 SCAN_SAMPLES = (33, 17)
 GRID = (64, 16)
 #: Starts per combination (one free angle, two): the best of the grid minima and the
-#: points beside the jumps, and the best beside each angle's jumps.
-STARTS = ((3, 0), (2, 1))
+#: points beside the jumps, the best beside each angle's jumps, and whether the first take
+#: the best of each side first (:func:`_spread`; with one free angle that loses the second
+#: best minimum of a side too often).
+STARTS = ((3, 0, False), (2, 1, True))
 #: The refinement's levels: samples (at most N) and rounds.  The first refines the
 #: starts, the second the best of each combination.  On more than the last
 #: level's samples the optimum moves by about 1e-4 rad at most (the sum over t_i tends to
@@ -58,14 +61,17 @@ SHIFT = 0.05
 #: so that one a rounding of the input opens up (two jumps that coincide for the exact
 #: input) does not change the answer.
 EDGE = 1e-6
-#: The compass search's first distance (rad) and its rounds (two free angles).
-COMPASS = (0.02, 18)
+#: The compass search's first distance (rad), its rounds, and the samples per start it may
+#: measure for its starts (two free angles).
+COMPASS = (0.02, 18, 32)
 #: The zoom around each start (one free angle): its half width (rad), its members'
 #: matrices at most (members times samples), and its members at least and at most.
 ZOOM = (2 * TWO_PI / GRID[0], 1100, 9, 33)
 #: The squared Frobenius distance, the search's own norm for finding where a line follows
 #: the geodesic (:func:`_two_free`).
 SQUARED = 'fro squared'
+#: Members along a piece's end (two free angles), and the minima among them zoomed into.
+ALONG, ALONG_STARTS = 64, 4
 #: Its Newton steps towards a vertex.
 VERTEX_STEPS = 4
 #: Samples per block of the evaluation, to bound the memory of the derivatives.
@@ -167,20 +173,28 @@ class _Measure:
         other.norm = norm
         return other
 
-    def _blocks(self, starts: np.ndarray, steps: np.ndarray):
-        """Yield the lines' entries (9, P, B), the reference (9, 1, B) and the block."""
+    def _blocks(self, starts, steps):
+        """Yield the lines' entries (9, ..., B), the reference (9, 1, B) and the block."""
         t = self.t
         for low in range(0, t.size, BLOCK):
             block = slice(low, min(low + BLOCK, t.size))
-            angles = starts[..., None] + steps[..., None] * t[block]
-            yield (euler_to_entries(list(angles), self.sequence, self.extrinsic),
-                   self.reference[:, None, block], block)
+            angles = [a[..., None] + d[..., None] * t[block] for a, d in zip(starts, steps)]
+            entries = euler_to_entries(angles, self.sequence, self.extrinsic)
+            reference = self.reference[:, block]
+            yield (entries, reference.reshape((9,) + (1,) * (entries.ndim - 2) + (-1,)),
+                   block)
 
-    def totals(self, starts: np.ndarray, steps: np.ndarray) -> np.ndarray:
-        """D (P,) of the lines with start angles and steps (3, P)."""
-        total = np.zeros(starts.shape[1])
+    def totals(self, starts, steps) -> np.ndarray:
+        """
+        D of the lines with start angles and steps (3, P): D (P,).
+
+        Or each angle's start angles and steps, three arrays each that broadcast to the
+        lines' shape: D has that shape, and an angle's lines that several lines share are
+        taken through cos and sin once.
+        """
+        total = 0.0
         for entries, reference, _ in self._blocks(starts, steps):
-            total += np.sum(_norm(entries, reference, self.norm), axis=-1)
+            total = total + np.sum(_norm(entries, reference, self.norm), axis=-1)
         return total
 
     def _terms(self, starts: np.ndarray, steps: np.ndarray, hessian: bool):
@@ -227,13 +241,12 @@ class _Measure:
 def _norm(entries: np.ndarray, reference: np.ndarray, norm: str) -> np.ndarray:
     """Return d = ||R - G|| of entry-first matrices (9, ...)."""
     if norm in ('angle', '2'):
-        angle = relative_angle(from_entries(reference), from_entries(entries))
+        angle = entries_relative_angle(reference, entries)
         return angle if norm == 'angle' else 2.0 * np.sin(0.5 * angle)
-    diff = entries - reference
-    if norm in ('fro', SQUARED):
-        squared = np.sum(diff * diff, axis=0)
-        return squared if norm == SQUARED else np.sqrt(squared)
-    return np.max(_sums(diff, norm), axis=0)
+    if norm == SQUARED:
+        diff = entries - reference
+        return np.sum(diff * diff, axis=0)
+    return entries_distance(entries, reference, norm)
 
 
 def _sums(diff: np.ndarray, norm: str) -> np.ndarray:
@@ -266,7 +279,7 @@ def _norm_derivatives(entries: np.ndarray, reference: np.ndarray, first: List[np
         dpq = [(np.sum(first[f] * first[g] + diff * e, axis=0) - dp[f] * dp[g]) * inverse
                for (f, g), e in zip(pairs, second)]
         return d, dp, dpq
-    angle = relative_angle(from_entries(reference), from_entries(entries))
+    angle = entries_relative_angle(reference, entries)
     sin, cos = np.sin(angle), np.cos(angle)
     inverse = np.where(sin > TINY, 1.0 / np.maximum(sin, TINY), 0.0)
     # cos(angle) = (<G, R> - 1) / 2, so angle' = -<G, R'> / (2 sin(angle)).
@@ -315,6 +328,10 @@ def _edges(problem: _Problem, axis: np.ndarray) -> np.ndarray:
     return np.mod(np.concatenate(points), TWO_PI)
 
 
+#: The shapes that put angle j's two ways on axis j of three.
+_AXES = ((2, 1, 1), (1, 2, 1), (1, 1, 2))
+
+
 def _scan(problem: _Problem, measure: _Measure):
     """Return starting points: free angles (8, K, F) and steps (8, K, 3)."""
     free = problem.free
@@ -323,8 +340,12 @@ def _scan(problem: _Problem, measure: _Measure):
     grid = np.stack(np.meshgrid(*([axis] * free), indexing='ij'), axis=-1).reshape(-1, free)
     points = np.concatenate([grid, _edges(problem, axis)])
     steps = problem.wrapped_steps(points)
-    starts = np.broadcast_to(problem.starts(points), steps.shape)
-    totals = measure.totals(starts.reshape(-1, 3).T, steps.reshape(-1, 3).T).reshape(8, -1)
+    # Each angle's two ways on an axis of its own, in the order of COMBINATIONS (the
+    # product of the angles' ways): the 8 combinations share each angle's cosines.
+    ways = np.stack(short_and_long(problem.starts(points), problem.g0 + points @ problem.G.T))
+    totals = measure.totals(problem.starts(points).T,
+                            [ways[:, :, j].reshape(_AXES[j] + (-1,)) for j in range(3)])
+    totals = totals.reshape(8, -1)
     # A grid minimum is no higher than its neighbours along each free angle (a torus); the
     # points beside the jumps all compete.
     on_grid = totals[:, :grid.shape[0]].reshape((8,) + (size,) * free)
@@ -335,16 +356,36 @@ def _scan(problem: _Problem, measure: _Measure):
     # The best member often lies on a jump (two free angles: anywhere on the jump's line),
     # and the scan may rank the points beside each angle's jumps, half of them (_edges),
     # below a grid minimum elsewhere: those get starts of their own.
-    best, beside = STARTS[free - 1]
+    best, beside, spread = STARTS[free - 1]
     score = np.concatenate([np.where(minimum, on_grid, np.inf).reshape(8, -1),
                             totals[:, grid.shape[0]:]], axis=1)
-    picks = [np.argsort(score, axis=1, kind='stable')[:, :best]]
+    picks = [_spread(score, steps, best) if spread
+             else np.argsort(score, axis=1, kind='stable')[:, :best]]
     half = (points.shape[0] - grid.shape[0]) // 2
     for low in (grid.shape[0], grid.shape[0] + half) if beside else ():
         picks.append(low + np.argsort(totals[:, low:low + half], axis=1,
                                       kind='stable')[:, :beside])
     pick = np.concatenate(picks, axis=1)
     return points[pick], np.take_along_axis(steps, pick[..., None], axis=1)
+
+
+def _spread(score: np.ndarray, steps: np.ndarray, count: int) -> np.ndarray:
+    """
+    Return per combination (8, K) the ``count`` best points, the best of each side first.
+
+    A side is the signs of the outer steps (8, K, 3): the two ranges of a long way, and
+    the halves of a short one.  Otherwise a combination's starts can all lie on one side
+    of a jump beside a better one.
+    """
+    order = np.argsort(score, axis=1, kind='stable')
+    sides = (steps[..., 0] > 0) * 2 + (steps[..., 2] > 0)
+    picks = []
+    for row, side in zip(order, np.take_along_axis(sides, order, axis=1)):
+        first = np.zeros(row.size, dtype=bool)
+        first[np.unique(side, return_index=True)[1]] = True
+        first &= np.isfinite(score[len(picks), row])
+        picks.append(np.concatenate([row[first], row[~first]])[:count])
+    return np.array(picks)
 
 
 def _newton_step(gradient: np.ndarray, hessian: np.ndarray, radius: np.ndarray) -> np.ndarray:
@@ -463,73 +504,136 @@ def _compass(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
     return p, steps, total
 
 
+def _along_ends(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
+                bounds, total: np.ndarray):
+    """
+    Two free angles: search the piece's end that p lies on, as with one; return as _refine.
+
+    The best member often lies on a jump's line, where the compass search slides to the
+    first minimum along it.  Along the line the search is the one of one free angle: the
+    best of ALONG members over the line's piece, a zoom, and the bracket.
+    """
+    for j in (0, 2):
+        lo, hi = bounds
+        slope = problem.S[j]
+        on_end = np.flatnonzero((steps[:, j] <= lo[:, j]) | (steps[:, j] >= hi[:, j]))
+        if not on_end.size or not slope.any():
+            continue
+        # Step j stays put along the line; a move of 2 pi in the larger component closes it.
+        direction = np.array([-slope[1], slope[0]]) / np.max(np.abs(slope))
+        change = problem.S @ direction
+        ends = (lo[on_end], hi[on_end])
+        back, ahead = _piece(change, steps[on_end], ends)
+        offsets = back + (ahead - back) * np.linspace(0.0, 1.0, ALONG)[:, None]  # (K, P)
+        trial_p = p[on_end] + offsets[..., None] * direction
+        trial_steps = np.clip(steps[on_end] + offsets[..., None] * change, *ends)
+        values = measure.totals(problem.starts(trial_p).reshape(-1, 3).T,
+                                trial_steps.reshape(-1, 3).T).reshape(offsets.shape)
+        # The best few minima along the line: D repeats along some lines up to kinks.
+        minimum = np.ones(values.shape, dtype=bool)
+        minimum[1:] &= values[1:] <= values[:-1]
+        minimum[:-1] &= values[:-1] <= values[1:]
+        pick = np.argsort(np.where(minimum, values, np.inf), axis=0,
+                          kind='stable')[:ALONG_STARTS]  # (S, P)
+        rows = np.arange(on_end.size)
+        line_p = trial_p[pick, rows].reshape(-1, 2)
+        line_steps = trial_steps[pick, rows].reshape(-1, 3)
+        wide = [np.tile(end, (ALONG_STARTS, 1)) for end in ends]
+        spacing = np.max(ahead - back) / (ALONG - 1)
+        points = int(np.clip(ZOOM[1] // measure.t.size, *ZOOM[2:]))
+        line_p, line_steps, line_total, spacing = _zoom(
+            problem, measure, line_p, line_steps, wide, direction, 2.0 * spacing, points)
+        best = np.argmin(line_total.reshape(ALONG_STARTS, -1), axis=0) * on_end.size + rows
+        line_p, line_steps, _, spacing = _zoom(problem, measure, line_p[best],
+                                               line_steps[best], ends, direction, spacing,
+                                               ZOOM[2])
+        line_p, line_steps, line_total = _bracket(problem, measure, line_p, line_steps, ends,
+                                                  direction, np.full(on_end.size, spacing),
+                                                  LEVELS[0][1])
+        better = line_total < total[on_end]
+        keep = on_end[better]
+        p, steps, total = p.copy(), steps.copy(), total.copy()
+        p[keep], steps[keep], total[keep] = line_p[better], line_steps[better], \
+            line_total[better]
+    return p, steps, total
+
+
 def _piece(slope: np.ndarray, steps: np.ndarray, bounds) -> Tuple[np.ndarray, np.ndarray]:
-    """Offsets (P,) of the ends of each point's piece from it, one free angle."""
+    """
+    Offsets (P,) of the ends of each point's piece from it along a line of the free angles.
+
+    ``slope`` (3,) is the steps' change per unit along the line.  A line on which no step
+    changes (a piece's end where the ends' signs are equal) is one piece: a circle, whose
+    offsets of +-pi reach every member.
+    """
     moves = slope != 0.0
     ends = [(bound[:, moves] - steps[:, moves]) / slope[moves] for bound in bounds]
-    return np.max(np.minimum(*ends), axis=1), np.min(np.maximum(*ends), axis=1)
+    return (np.max(np.minimum(*ends), axis=1, initial=-np.pi),
+            np.min(np.maximum(*ends), axis=1, initial=np.pi))
 
 
 def _zoom(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray, bounds,
-          width: float, points: int):
+          direction: np.ndarray, width: float, points: int):
     """
-    One free angle: the best of ``points`` members spread over p +- width on p's piece.
+    On a line: the best of ``points`` members spread over p +- width direction on p's piece.
 
-    Return its free angle (P, 1), steps (P, 3) and D (P,), and the spacing.  The norms
-    1, inf and angle give D kinks that split a basin into minima a few hundredths of a
-    radian apart, which a root of D' from the scan's point would not choose between.
+    ``direction`` (F,) is (1,) for one free angle.  Return the best's free angles (P, F),
+    steps (P, 3) and D (P,), and the spacing.  The norms 1, inf and angle give D kinks that
+    split a basin into minima a few hundredths of a radian apart, which a root of D' from
+    the scan's point would not choose between.
     """
     lo, hi = bounds
-    slope = problem.S[:, 0]
+    slope = problem.S @ direction
     back, ahead = _piece(slope, steps, bounds)
     offsets = np.clip(np.linspace(-width, width, points)[:, None], back, ahead)  # (K, P)
-    trial_p = p[:, 0] + offsets
+    trial_p = p + offsets[..., None] * direction
     trial = np.clip(steps + offsets[..., None] * slope, lo, hi)
-    totals = measure.totals(problem.starts(trial_p[..., None]).reshape(-1, 3).T,
+    totals = measure.totals(problem.starts(trial_p).reshape(-1, 3).T,
                             trial.reshape(-1, 3).T).reshape(offsets.shape)
     pick = np.argmin(totals, axis=0)
     rows = np.arange(len(p))
-    return (trial_p[pick, rows][:, None], trial[pick, rows], totals[pick, rows],
+    return (trial_p[pick, rows], trial[pick, rows], totals[pick, rows],
             2.0 * width / (points - 1))
 
 
 def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
-             bounds, radius: np.ndarray, count: int):
+             bounds, direction: np.ndarray, radius: np.ndarray, count: int):
     """
-    One free angle: close in on a sign change of D' from each point; return as _refine.
+    On a line: close in on a sign change of D' from each point; return as _refine.
 
     Where D falls towards the end of the piece the end is the answer, exactly.  Otherwise
     [a, b] holds D'(a) < 0 < D'(b), and each round measures three points in it: the root of
     D' interpolated linearly (exact for a parabola), the crossing of the tangents at a
     and b (exact for a V, which the norms 1 and inf give near the geodesic), and its
-    midpoint.
+    midpoint.  x is the offset from p along ``direction`` (F,).
     """
     lo, hi = bounds
-    slope = problem.S[:, 0]
+    slope = problem.S @ direction
     back, ahead = _piece(slope, steps, bounds)
-    x0 = p[:, 0]
+    here = np.zeros(len(p))
 
     def at(x):
-        """D and D' (K, P) at the points x (K, P): one evaluation for all K."""
-        trial = np.clip(steps + (x - x0)[..., None] * slope, lo, hi)
-        total, gradient = measure.slopes(problem.starts(x[..., None]).reshape(-1, 3).T,
-                                         trial.reshape(-1, 3).T)
-        return total.reshape(x.shape), gradient[:, 0].reshape(x.shape)
+        """D and D' (K, P) at the offsets x (K, P): one evaluation for all K."""
+        trial = np.clip(steps + x[..., None] * slope, lo, hi)
+        total, gradient = measure.slopes(
+            problem.starts(p + x[..., None] * direction).reshape(-1, 3).T,
+            trial.reshape(-1, 3).T)
+        return total.reshape(x.shape), (gradient @ direction).reshape(x.shape)
 
     # p and a step of twice the radius each way, so that one evaluation finds the descent.
-    reaches = np.stack([np.zeros_like(x0), np.minimum(ahead, 2.0 * radius),
+    reaches = np.stack([here, np.minimum(ahead, 2.0 * radius),
                         np.maximum(back, -2.0 * radius)])
-    (d0, d_ahead, d_back), (g0, g_ahead, g_back) = at(x0 + reaches)
+    (d0, d_ahead, d_back), (g0, g_ahead, g_back) = at(reaches)
     forward = g0 < 0
     reach = np.where(forward, reaches[1], reaches[2])
-    far = x0 + reach
+    far = reach
     d1, g1 = np.where(forward, d_ahead, d_back), np.where(forward, g_ahead, g_back)
     piece_end = np.where(forward, reach >= ahead, reach <= back)
-    a = np.where(forward, x0, far)
-    b = np.where(forward, far, x0)
+    a = np.where(forward, here, far)
+    b = np.where(forward, far, here)
     da, db = np.where(forward, d0, d1), np.where(forward, d1, d0)
     ga, gb = np.where(forward, g0, g1), np.where(forward, g1, g0)
-    best_x = np.where(d1 < d0, far, x0)
+    best_x = np.where(d1 < d0, far, here)
     best_d = np.minimum(d0, d1)
     # Still falling at the piece's end: that end is the optimum.  Falling at the window's
     # end: the next round looks on to the piece's end.
@@ -541,7 +645,7 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
         # The midpoint at least halves [a, b] whatever the models make of it.
         inner = [np.clip(x, a + 1e-3 * width, b - 1e-3 * width)
                  for x in (secant, tangent, a + 0.5 * width)]
-        inner[1] = np.where(open_, x0 + np.where(forward, ahead, back), inner[1])
+        inner[1] = np.where(open_, np.where(forward, ahead, back), inner[1])
         inner[0] = np.where(open_, 0.5 * (inner[1] + far), inner[0])
         inner = np.stack(inner)
         for x, d, g in zip(inner, *at(inner)):
@@ -553,8 +657,8 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
             right = ~left & (x < b)
             b, db, gb = np.where(right, x, b), np.where(right, d, db), np.where(right, g, gb)
         open_ = np.zeros_like(open_)
-    best_steps = np.clip(steps + (best_x - x0)[:, None] * slope, lo, hi)
-    return best_x[:, None], best_steps, best_d
+    best_steps = np.clip(steps + best_x[:, None] * slope, lo, hi)
+    return p + best_x[:, None] * direction, best_steps, best_d
 
 
 def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence: str,
@@ -580,9 +684,11 @@ def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence
     return normalize_angles(problem.starts(p)), steps
 
 
-def _best_of_each(total: np.ndarray, *arrays):
-    """Return the rows of ``arrays`` (8 K, ...) of each combination's lowest total."""
-    best = np.argmin(total.reshape(8, -1), axis=1) + np.arange(8) * (len(total) // 8)
+def _best_of_each(total: np.ndarray, *arrays, count: int = 1):
+    """Return the rows of ``arrays`` (8 K, ...) of each combination's ``count`` lowest."""
+    per = len(total) // 8
+    order = np.argsort(total.reshape(8, -1), axis=1, kind='stable')[:, :count]
+    best = (order + np.arange(8)[:, None] * per).ravel()
     return [array[best] for array in arrays]
 
 
@@ -595,13 +701,14 @@ def _one_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, boun
     """
     level = measure(LEVELS[0][0])
     points = int(np.clip(ZOOM[1] // level.t.size, *ZOOM[2:]))
-    p, steps, total, spacing = _zoom(problem, level, p, steps, bounds, ZOOM[0], points)
+    axis = np.ones(1)
+    p, steps, total, spacing = _zoom(problem, level, p, steps, bounds, axis, ZOOM[0], points)
     p, steps, lo, hi = _best_of_each(total, p, steps, *bounds)
-    p, steps, _, spacing = _zoom(problem, level, p, steps, (lo, hi), spacing, ZOOM[2])
-    p, steps, _ = _bracket(problem, level, p, steps, (lo, hi), np.full(len(p), spacing),
+    p, steps, _, spacing = _zoom(problem, level, p, steps, (lo, hi), axis, spacing, ZOOM[2])
+    p, steps, _ = _bracket(problem, level, p, steps, (lo, hi), axis, np.full(len(p), spacing),
                            LEVELS[0][1])
     if samples > level.t.size:
-        p, steps, _ = _bracket(problem, measure(LEVELS[1][0]), p, steps, (lo, hi),
+        p, steps, _ = _bracket(problem, measure(LEVELS[1][0]), p, steps, (lo, hi), axis,
                                np.full(len(p), SHIFT), LEVELS[1][1])
     return p, steps
 
@@ -619,8 +726,13 @@ def _two_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, boun
     level = measure(LEVELS[0][0])
     p, steps, total = _refine(problem, level, p, steps, bounds,
                               np.full(len(p), TWO_PI / GRID[1]), LEVELS[0][1])
-    p, steps, total, lo, hi = _best_of_each(total, p, steps, total, *bounds)
+    # With few samples D has more kinks, and the best start's basin is less often the best
+    # one: the compass search then runs from more starts, at the same cost in matrices.
+    count = int(np.clip(COMPASS[2] // level.t.size, 1, len(p) // 8))
+    p, steps, total, lo, hi = _best_of_each(total, p, steps, total, *bounds, count=count)
     p, steps, total = _compass(problem, level, p, steps, (lo, hi), total)
+    p, steps, total = _along_ends(problem, level, p, steps, (lo, hi), total)
+    p, steps, total, lo, hi = _best_of_each(total, p, steps, total, lo, hi)
     vertex, vertex_steps, _ = _refine(problem, level.in_norm(SQUARED), p, steps, (lo, hi),
                                       np.full(len(p), COMPASS[0]), VERTEX_STEPS)
     closer = level.totals(problem.starts(vertex).T, vertex_steps.T) < total

@@ -82,6 +82,27 @@ def relative_angle(r1: np.ndarray, r2: np.ndarray) -> np.ndarray:
     return np.arctan2(0.5 * np.sqrt(x * x + y * y + z * z), 0.5 * (trace - 1.0))
 
 
+def entries_relative_angle(r1: np.ndarray, r2: np.ndarray) -> np.ndarray:
+    """
+    Return :func:`relative_angle` of matrices given entry-first (9, ...), to rounding.
+
+    The trace and skew parts of r1^T r2 come from the entries' products directly: the
+    batched 3 x 3 product and the copies into (..., 3, 3) cost several times as much.
+    """
+    trace = r1[0] * r2[0]
+    for k in range(1, 9):
+        trace = trace + r1[k] * r2[k]
+    skew = []
+    for i, j in ((2, 1), (0, 2), (1, 0)):
+        # (r1^T r2)[i, j] - (r1^T r2)[j, i], summed over the rows k.
+        part = r1[i] * r2[j] - r1[j] * r2[i]
+        for k in (3, 6):
+            part = part + (r1[k + i] * r2[k + j] - r1[k + j] * r2[k + i])
+        skew.append(part)
+    x, y, z = skew
+    return np.arctan2(0.5 * np.sqrt(x * x + y * y + z * z), 0.5 * (trace - 1.0))
+
+
 def from_entries(entries: np.ndarray) -> np.ndarray:
     """Copy entry-first matrices (9, ...) into a C-contiguous (..., 3, 3) array."""
     out = np.empty(entries.shape[1:] + (9,))

@@ -40,10 +40,10 @@ GRID_2D = 128
 #: free angle and with two.  The issue asks for 1e-6.  With one free angle the search meets
 #: it on every case below (the worst is 2.5e-7 of 1760 cells; on random pairs it misses
 #: a few cells, README, "The lock search").  With two it does not: its cases, all at
-#: N = 8, come to 4.9e-3, and this bar holds that with a margin, so a regression shows.
-#: The grid search it replaced failed 43 of these tests with one free angle (up to 1.3
-#: above the best) and came to 0.055 with two.
-RTOL = (1e-6, 1e-2)
+#: N = 8, come to 2.3e-3 (4.9e-3 before the search along a piece's end), and this bar holds
+#: that with a margin, so a regression shows.  The grid search it replaced failed 43 of
+#: these tests with one free angle (up to 1.3 above the best) and came to 0.055 with two.
+RTOL = (1e-6, 5e-3)
 
 
 # --- the oracle ---------------------------------------------------------------------------
@@ -743,7 +743,7 @@ def test_the_zoom_keeps_to_the_piece_and_never_loses(sequence, norm):
     before = measure.totals(problem.starts(p).T, steps.T)
     for width in (0.3, 2.0):  # within the piece, and past its ends
         zoomed, zoomed_steps, total, spacing = _zoom(problem, measure, p, steps, bounds,
-                                                     width, 9)
+                                                     np.ones(1), width, 9)
         assert np.all(total <= before)
         np.testing.assert_allclose(total, measure.totals(problem.starts(zoomed).T,
                                                          zoomed_steps.T), rtol=1e-12)
