@@ -8,7 +8,8 @@ its way's range (S: [-pi, pi]; L: [pi, 2 pi] or [-2 pi, -pi]); D is smooth on ea
 piece and jumps between them.  The search:
 
 1. scans a grid of members on a few samples, and the members just beside every jump, and
-   picks starts among them (:func:`_scan`);
+   picks starts among them (:func:`_scan`; with two free angles from each side of a jump
+   first, :func:`_spread`);
 2. with one free angle (:func:`_one_free`), zooms into each start on the first level's
    samples: the best of a few members around it (:func:`_zoom`), as the norms 1, inf and
    angle split a basin into nearby minima; then, for the best start of each combination,
@@ -17,7 +18,9 @@ piece and jumps between them.  The search:
    towards a jump;
 3. with two (:func:`_two_free`), Newton steps in a trust region with D's exact gradient and
    Hessian from every start, then a compass search (:func:`_compass`) from the best of each
-   combination, both sliding along a piece's end;
+   combination (from more when few samples make D kinky), both sliding along a piece's
+   end; where the compass search ends on a piece's end, the search of step 2 along it
+   (:func:`_along_ends`), as the zoom and the bracket work on any line;
 4. refines once more on more samples (:data:`LEVELS`).
 
 The levels' sample counts are capped, so beyond them the search costs the same at any N;
@@ -147,12 +150,12 @@ def _operator(axis: int, left: bool) -> Tuple[np.ndarray, np.ndarray]:
                 s = int(np.flatnonzero(line)[0])
                 index[3 * r + c] = 3 * s + c if left else 3 * r + s
                 sign[3 * r + c] = skew[r, s] if left else skew[s, c]
-    return index, sign[:, None, None]
+    return index, sign
 
 
 def _apply(operator: Tuple[np.ndarray, np.ndarray], entries: np.ndarray) -> np.ndarray:
     index, sign = operator
-    return sign * entries[index]
+    return sign.reshape((9,) + (1,) * (entries.ndim - 1)) * entries[index]
 
 
 class _Measure:
@@ -197,7 +200,7 @@ class _Measure:
             total = total + np.sum(_norm(entries, reference, self.norm), axis=-1)
         return total
 
-    def _terms(self, starts: np.ndarray, steps: np.ndarray, hessian: bool):
+    def _terms(self, starts, steps, hessian: bool):
         """Yield per block d (P, B), its derivatives dp and, if asked, dpq (pairs f <= g)."""
         free = self.coefficients.shape[1]
         pairs = [(f, g) for f in range(free) for g in range(f, free)] if hessian else []
@@ -213,13 +216,12 @@ class _Measure:
                           + c3[f] * c3[g] * d33 for f, g in pairs]
             yield _norm_derivatives(entries, reference, first, second, self.norm)
 
-    def slopes(self, starts: np.ndarray, steps: np.ndarray):
-        """D (P,) and its gradient (P, F) in the free angles."""
-        total = np.zeros(starts.shape[1])
-        gradient = np.zeros((starts.shape[1], self.coefficients.shape[1]))
+    def slopes(self, starts, steps):
+        """D and its gradient (..., F) in the free angles, of lines given as to totals."""
+        total = gradient = 0.0
         for d, dp, _ in self._terms(starts, steps, hessian=False):
-            total += np.sum(d, axis=-1)
-            gradient += np.stack([np.sum(x, axis=-1) for x in dp], axis=-1)
+            total = total + np.sum(d, axis=-1)
+            gradient = gradient + np.stack([np.sum(x, axis=-1) for x in dp], axis=-1)
         return total, gradient
 
     def derivatives(self, starts: np.ndarray, steps: np.ndarray):
@@ -326,6 +328,20 @@ def _edges(problem: _Problem, axis: np.ndarray) -> np.ndarray:
                 points.append(np.stack(np.broadcast_arrays(*columns), axis=-1).reshape(-1,
                               problem.free))
     return np.mod(np.concatenate(points), TWO_PI)
+
+
+def _lines(starts: np.ndarray, steps: np.ndarray, axis: int = 0):
+    """
+    Each angle's start angles and steps of lines (..., 3) as _Measure.totals takes them.
+
+    No free angle moves the middle angle, so the members along ``axis`` share its line,
+    and its cosines, with the first of them.
+    """
+    first = [slice(None)] * (starts.ndim - 1)
+    first[axis] = slice(0, 1)
+    middle = tuple(first) + (1,)
+    return ([starts[..., 0], starts[middle], starts[..., 2]],
+            [steps[..., 0], steps[middle], steps[..., 2]])
 
 
 #: The shapes that put angle j's two ways on axis j of three.
@@ -492,8 +508,7 @@ def _compass(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
                           np.repeat(hi, 8, axis=0), problem.S).reshape(len(p), 8, 2)
         trial_p = p[:, None, :] + delta
         trial_steps = np.clip(steps[:, None, :] + delta @ problem.S.T, lo[:, None], hi[:, None])
-        values = measure.totals(problem.starts(trial_p).reshape(-1, 3).T,
-                                trial_steps.reshape(-1, 3).T).reshape(len(p), 8)
+        values = measure.totals(*_lines(problem.starts(trial_p), trial_steps, axis=1))
         pick = np.argmin(values, axis=1)
         rows = np.arange(len(p))
         better = values[rows, pick] < total
@@ -527,8 +542,7 @@ def _along_ends(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.n
         offsets = back + (ahead - back) * np.linspace(0.0, 1.0, ALONG)[:, None]  # (K, P)
         trial_p = p[on_end] + offsets[..., None] * direction
         trial_steps = np.clip(steps[on_end] + offsets[..., None] * change, *ends)
-        values = measure.totals(problem.starts(trial_p).reshape(-1, 3).T,
-                                trial_steps.reshape(-1, 3).T).reshape(offsets.shape)
+        values = measure.totals(*_lines(problem.starts(trial_p), trial_steps))
         # The best few minima along the line: D repeats along some lines up to kinks.
         minimum = np.ones(values.shape, dtype=bool)
         minimum[1:] &= values[1:] <= values[:-1]
@@ -544,12 +558,8 @@ def _along_ends(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.n
         line_p, line_steps, line_total, spacing = _zoom(
             problem, measure, line_p, line_steps, wide, direction, 2.0 * spacing, points)
         best = np.argmin(line_total.reshape(ALONG_STARTS, -1), axis=0) * on_end.size + rows
-        line_p, line_steps, _, spacing = _zoom(problem, measure, line_p[best],
-                                               line_steps[best], ends, direction, spacing,
-                                               ZOOM[2])
-        line_p, line_steps, line_total = _bracket(problem, measure, line_p, line_steps, ends,
-                                                  direction, np.full(on_end.size, spacing),
-                                                  LEVELS[0][1])
+        line_p, line_steps, line_total = _close_in(problem, measure, line_p[best],
+                                                   line_steps[best], ends, direction, spacing)
         better = line_total < total[on_end]
         keep = on_end[better]
         p, steps, total = p.copy(), steps.copy(), total.copy()
@@ -588,8 +598,7 @@ def _zoom(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray
     offsets = np.clip(np.linspace(-width, width, points)[:, None], back, ahead)  # (K, P)
     trial_p = p + offsets[..., None] * direction
     trial = np.clip(steps + offsets[..., None] * slope, lo, hi)
-    totals = measure.totals(problem.starts(trial_p).reshape(-1, 3).T,
-                            trial.reshape(-1, 3).T).reshape(offsets.shape)
+    totals = measure.totals(*_lines(problem.starts(trial_p), trial))
     pick = np.argmin(totals, axis=0)
     rows = np.arange(len(p))
     return (trial_p[pick, rows], trial[pick, rows], totals[pick, rows],
@@ -616,9 +625,8 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
         """D and D' (K, P) at the offsets x (K, P): one evaluation for all K."""
         trial = np.clip(steps + x[..., None] * slope, lo, hi)
         total, gradient = measure.slopes(
-            problem.starts(p + x[..., None] * direction).reshape(-1, 3).T,
-            trial.reshape(-1, 3).T)
-        return total.reshape(x.shape), (gradient @ direction).reshape(x.shape)
+            *_lines(problem.starts(p + x[..., None] * direction), trial))
+        return total, gradient @ direction
 
     # p and a step of twice the radius each way, so that one evaluation finds the descent.
     reaches = np.stack([here, np.minimum(ahead, 2.0 * radius),
@@ -626,14 +634,13 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
     (d0, d_ahead, d_back), (g0, g_ahead, g_back) = at(reaches)
     forward = g0 < 0
     reach = np.where(forward, reaches[1], reaches[2])
-    far = reach
     d1, g1 = np.where(forward, d_ahead, d_back), np.where(forward, g_ahead, g_back)
     piece_end = np.where(forward, reach >= ahead, reach <= back)
-    a = np.where(forward, here, far)
-    b = np.where(forward, far, here)
+    a = np.where(forward, here, reach)
+    b = np.where(forward, reach, here)
     da, db = np.where(forward, d0, d1), np.where(forward, d1, d0)
     ga, gb = np.where(forward, g0, g1), np.where(forward, g1, g0)
-    best_x = np.where(d1 < d0, far, here)
+    best_x = np.where(d1 < d0, reach, here)
     best_d = np.minimum(d0, d1)
     # Still falling at the piece's end: that end is the optimum.  Falling at the window's
     # end: the next round looks on to the piece's end.
@@ -646,7 +653,7 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
         inner = [np.clip(x, a + 1e-3 * width, b - 1e-3 * width)
                  for x in (secant, tangent, a + 0.5 * width)]
         inner[1] = np.where(open_, np.where(forward, ahead, back), inner[1])
-        inner[0] = np.where(open_, 0.5 * (inner[1] + far), inner[0])
+        inner[0] = np.where(open_, 0.5 * (inner[1] + reach), inner[0])
         inner = np.stack(inner)
         for x, d, g in zip(inner, *at(inner)):
             better = d < best_d
@@ -659,6 +666,15 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
         open_ = np.zeros_like(open_)
     best_steps = np.clip(steps + best_x[:, None] * slope, lo, hi)
     return p + best_x[:, None] * direction, best_steps, best_d
+
+
+def _close_in(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
+              bounds, direction: np.ndarray, spacing: float):
+    """On a line: the best of ZOOM[2] members within ``spacing``, then the bracket."""
+    p, steps, _, spacing = _zoom(problem, measure, p, steps, bounds, direction, spacing,
+                                 ZOOM[2])
+    return _bracket(problem, measure, p, steps, bounds, direction,
+                    np.full(len(p), spacing), LEVELS[0][1])
 
 
 def best_lines(sets: Sequence[np.ndarray], locks: Sequence[GimbalLock], sequence: str,
@@ -704,9 +720,7 @@ def _one_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, boun
     axis = np.ones(1)
     p, steps, total, spacing = _zoom(problem, level, p, steps, bounds, axis, ZOOM[0], points)
     p, steps, lo, hi = _best_of_each(total, p, steps, *bounds)
-    p, steps, _, spacing = _zoom(problem, level, p, steps, (lo, hi), axis, spacing, ZOOM[2])
-    p, steps, _ = _bracket(problem, level, p, steps, (lo, hi), axis, np.full(len(p), spacing),
-                           LEVELS[0][1])
+    p, steps, _ = _close_in(problem, level, p, steps, (lo, hi), axis, spacing)
     if samples > level.t.size:
         p, steps, _ = _bracket(problem, measure(LEVELS[1][0]), p, steps, (lo, hi), axis,
                                np.full(len(p), SHIFT), LEVELS[1][1])
