@@ -69,7 +69,7 @@ EDGE = 1e-6
 COMPASS = (0.02, 18, 32)
 #: The zoom around each start (one free angle): its half width (rad), its members'
 #: matrices at most (members times samples), and its members at least and at most.
-ZOOM = (2 * TWO_PI / GRID[0], 1100, 9, 33)
+ZOOM = (2 * TWO_PI / GRID[0], 800, 9, 33)
 #: The squared Frobenius distance, the search's own norm for finding where a line follows
 #: the geodesic (:func:`_two_free`).
 SQUARED = 'fro squared'
