@@ -74,7 +74,7 @@ ZOOM = (2 * TWO_PI / GRID[0], 800, 9, 33)
 #: the geodesic (:func:`_two_free`).
 SQUARED = 'fro squared'
 #: Members along a piece's end (two free angles), and the minima among them zoomed into.
-ALONG, ALONG_STARTS = 64, 4
+ALONG, ALONG_STARTS = 32, 2
 #: Its Newton steps towards a vertex.
 VERTEX_STEPS = 4
 #: Samples per block of the evaluation, to bound the memory of the derivatives.

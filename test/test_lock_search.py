@@ -25,7 +25,8 @@ from so3_interp import compare
 from so3_interp.euler import solve_euler
 from so3_interp.geodesic import relative_rotation_vector
 from so3_interp.lines import LONG_WAY
-from so3_interp.lock_search import _Measure, _Problem, _way_bounds, _zoom
+from so3_interp.lock_search import (
+    _along_ends, _feasible, _Measure, _Problem, _way_bounds, _zoom)
 
 TWO_PI = 2.0 * np.pi
 SEQUENCES = ('XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX', 'XYX', 'XZX', 'YXY', 'YZY', 'ZXZ', 'ZYZ')
@@ -751,3 +752,60 @@ def test_the_zoom_keeps_to_the_piece_and_never_loses(sequence, norm):
         np.testing.assert_allclose(zoomed_steps, steps + (zoomed - p) @ problem.S.T,
                                    atol=1e-12)
         assert spacing == pytest.approx(width / 4)
+
+
+def both_locked_measure(sequence, middles, norm, samples, key):
+    """Return a problem with both ends locked, its measure, and 8 points with steps."""
+    rng = rng_for(key, sequence, norm)
+    start, goal = (scipy_matrix(locked_angles(lock_values(sequence)[m], rng), sequence, False)
+                   for m in middles)
+    sets, lock = solve_euler(np.stack([start, goal]), sequence, False)
+    problem = _Problem([sets[0], sets[1]], [type(lock)(*(f[e] for f in lock)) for e in (0, 1)])
+    measure = _Measure(problem, sequence, False, np.linspace(0.0, 1.0, samples),
+                       (start, relative_rotation_vector(start, goal)), norm)
+    p = rng.uniform(0.0, TWO_PI, (8, 2))
+    steps = problem.wrapped_steps(p)[np.arange(8), np.arange(8)]
+    return problem, measure, p, steps
+
+
+@pytest.mark.parametrize('sequence, middles', [('ZYZ', (0, 0)), ('ZYZ', (0, 1)),
+                                               ('XZY', (0, 1))])
+def test_the_search_along_a_piece_end_stays_on_it_and_never_loses(sequence, middles):
+    """Points moved onto their first step's range end are searched along that end only."""
+    problem, measure, p, steps = both_locked_measure(sequence, middles, '1', 12, 'along')
+    bounds = _way_bounds(steps, LONG_WAY)
+    # Along S[0] to the end of the first step's range, stopped where another step's ends.
+    target = np.where(problem.S[0] @ problem.S[0] > 0, bounds[1][:, 0], bounds[0][:, 0])
+    delta = ((target - steps[:, 0]) / (problem.S[0] @ problem.S[0]))[:, None] * problem.S[0]
+    delta = _feasible(delta, steps, *bounds, problem.S)
+    p = p + delta
+    steps = np.clip(steps + delta @ problem.S.T, *bounds)
+    on_end = (steps[:, 0] <= bounds[0][:, 0]) | (steps[:, 0] >= bounds[1][:, 0])
+    assert on_end.sum() >= 4
+    before = measure.totals(problem.starts(p).T, steps.T)
+    moved_p, moved_steps, total = _along_ends(problem, measure, p, steps, bounds, before)
+    assert np.all(total <= before)
+    np.testing.assert_allclose(total, measure.totals(problem.starts(moved_p).T,
+                                                     moved_steps.T), rtol=1e-12)
+    assert np.all((moved_steps >= bounds[0]) & (moved_steps <= bounds[1]))
+    np.testing.assert_allclose(moved_steps, steps + (moved_p - p) @ problem.S.T, atol=1e-9)
+    # A point on an end stays on a piece's end: that one, or the last step's where it led;
+    # a point on none stays put.
+    was, ends = ((s <= bounds[0]) | (s >= bounds[1]) for s in (steps, moved_steps))
+    assert np.all((ends[:, 0] | ends[:, 2])[on_end])
+    assert np.all((moved_p == p)[~was[:, 0] & ~was[:, 2]])
+
+
+@pytest.mark.parametrize('sequence, middles', [('ZYZ', (0, 1)), ('XZY', (1, 1))])
+@pytest.mark.parametrize('norm', ['1', 'angle'])
+def test_totals_of_lines_sharing_an_angle_equal_those_of_all_lines(sequence, middles, norm):
+    """Each angle's lines given on an axis of its own (the scan's 8 combinations) or shared."""
+    problem, measure, p, _ = both_locked_measure(sequence, middles, norm, 9, 'shared')
+    steps = problem.wrapped_steps(p)  # (8 combinations, 8 points, 3)
+    ways = steps[[0, 7]]  # SSS and LLL: each angle's short and long steps
+    shaped = [ways[:, :, j].reshape(tuple(2 if k == j else 1 for k in range(3)) + (-1,))
+              for j in range(3)]
+    shared = measure.totals(problem.starts(p).T, shaped).reshape(8, -1)
+    starts = np.broadcast_to(problem.starts(p), steps.shape)
+    each = measure.totals(starts.reshape(-1, 3).T, steps.reshape(-1, 3).T).reshape(8, -1)
+    np.testing.assert_allclose(shared, each, rtol=1e-13, atol=1e-12)

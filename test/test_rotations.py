@@ -6,7 +6,8 @@ import numpy as np
 from oracles import thesis_elementary
 import pytest
 from scipy.spatial.transform import Rotation
-from so3_interp.rotations import check_rotation, elementary, project_to_so3, relative_angle
+from so3_interp.rotations import (check_rotation, elementary, entries_relative_angle,
+                                  project_to_so3, relative_angle)
 
 finite = st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False)
 angles = st.floats(-20.0, 20.0, allow_nan=False, allow_infinity=False)
@@ -186,6 +187,36 @@ def test_relative_angle_is_accurate_near_zero_and_pi(theta):
     goal = start * Rotation.from_rotvec(theta * axis)
     got = relative_angle(start.as_matrix(), goal.as_matrix())
     assert got == pytest.approx(theta, rel=1e-6, abs=1e-14)
+
+
+def entries(matrices):
+    """Entry-first (9, ...) copies of matrices (..., 3, 3)."""
+    return np.moveaxis(np.asarray(matrices).reshape(np.shape(matrices)[:-2] + (9,)), -1, 0)
+
+
+@given(first=rotations, second=rotations)
+def test_entries_relative_angle_matches_scipy(first, second):
+    got = entries_relative_angle(entries(first.as_matrix()), entries(second.as_matrix()))
+    assert got == pytest.approx((first.inv() * second).magnitude(), abs=1e-12)
+
+
+@pytest.mark.parametrize('theta', [0.0, 1e-14, 1e-12, 1e-9, 1e-6, 0.5, np.pi - 1e-6,
+                                   np.pi - 1e-9, np.pi - 1e-12, np.pi])
+def test_entries_relative_angle_is_accurate_near_zero_and_pi(theta):
+    start = Rotation.from_rotvec([0.3, -0.2, 1.0])
+    axis = np.array([1.0, 2.0, -2.0]) / 3.0
+    goal = start * Rotation.from_rotvec(theta * axis)
+    got = entries_relative_angle(entries(start.as_matrix()), entries(goal.as_matrix()))
+    assert got == pytest.approx(theta, rel=1e-6, abs=1e-14)
+
+
+def test_entries_relative_angle_broadcasts_like_relative_angle():
+    rng = np.random.default_rng(7)
+    first = Rotation.random(5, random_state=rng).as_matrix()[:, None]  # (5, 1, 3, 3)
+    second = Rotation.random(4, random_state=rng).as_matrix()  # (4, 3, 3)
+    got = entries_relative_angle(entries(first), entries(second))
+    assert got.shape == (5, 4)
+    np.testing.assert_allclose(got, relative_angle(first, second), atol=1e-15)
 
 
 def test_relative_angle_broadcasts():
