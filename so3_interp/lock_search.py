@@ -332,7 +332,7 @@ def _edges(problem: _Problem, axis: np.ndarray) -> np.ndarray:
 
 def _lines(starts: np.ndarray, steps: np.ndarray, axis: int = 0):
     """
-    Each angle's start angles and steps of lines (..., 3) as _Measure.totals takes them.
+    Return each angle's start angles and steps of lines (..., 3), as _Measure.totals takes.
 
     No free angle moves the middle angle, so the members along ``axis`` share its line,
     and its cosines, with the first of them.
@@ -356,12 +356,12 @@ def _scan(problem: _Problem, measure: _Measure):
     grid = np.stack(np.meshgrid(*([axis] * free), indexing='ij'), axis=-1).reshape(-1, free)
     points = np.concatenate([grid, _edges(problem, axis)])
     steps = problem.wrapped_steps(points)
+    starts = problem.starts(points)
     # Each angle's two ways on an axis of its own, in the order of COMBINATIONS (the
     # product of the angles' ways): the 8 combinations share each angle's cosines.
-    ways = np.stack(short_and_long(problem.starts(points), problem.g0 + points @ problem.G.T))
-    totals = measure.totals(problem.starts(points).T,
-                            [ways[:, :, j].reshape(_AXES[j] + (-1,)) for j in range(3)])
-    totals = totals.reshape(8, -1)
+    ways = np.stack(short_and_long(starts, problem.g0 + points @ problem.G.T))
+    totals = measure.totals(starts.T, [ways[:, :, j].reshape(_AXES[j] + (-1,))
+                                       for j in range(3)]).reshape(8, -1)
     # A grid minimum is no higher than its neighbours along each free angle (a torus); the
     # points beside the jumps all compete.
     on_grid = totals[:, :grid.shape[0]].reshape((8,) + (size,) * free)
@@ -396,10 +396,10 @@ def _spread(score: np.ndarray, steps: np.ndarray, count: int) -> np.ndarray:
     order = np.argsort(score, axis=1, kind='stable')
     sides = (steps[..., 0] > 0) * 2 + (steps[..., 2] > 0)
     picks = []
-    for row, side in zip(order, np.take_along_axis(sides, order, axis=1)):
+    for k, (row, side) in enumerate(zip(order, np.take_along_axis(sides, order, axis=1))):
         first = np.zeros(row.size, dtype=bool)
         first[np.unique(side, return_index=True)[1]] = True
-        first &= np.isfinite(score[len(picks), row])
+        first &= np.isfinite(score[k, row])
         picks.append(np.concatenate([row[first], row[~first]])[:count])
     return np.array(picks)
 
