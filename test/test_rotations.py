@@ -171,42 +171,32 @@ def test_project_to_so3_rejects_bad_input(bad, word):
 
 # --- relative_angle ---------------------------------------------------------------------
 
-@given(first=rotations, second=rotations)
-def test_relative_angle_matches_scipy(first, second):
-    got = relative_angle(first.as_matrix(), second.as_matrix())
-    expected = (first.inv() * second).magnitude()
-    assert 0.0 <= got <= np.pi
-    assert got == pytest.approx(expected, abs=1e-12)
-
-
-@pytest.mark.parametrize('theta', [0.0, 1e-14, 1e-12, 1e-9, 1e-6, 0.5, np.pi - 1e-6,
-                                   np.pi - 1e-9, np.pi - 1e-12, np.pi])
-def test_relative_angle_is_accurate_near_zero_and_pi(theta):
-    start = Rotation.from_rotvec([0.3, -0.2, 1.0])
-    axis = np.array([1.0, 2.0, -2.0]) / 3.0
-    goal = start * Rotation.from_rotvec(theta * axis)
-    got = relative_angle(start.as_matrix(), goal.as_matrix())
-    assert got == pytest.approx(theta, rel=1e-6, abs=1e-14)
-
-
 def entries(matrices):
     """Entry-first (9, ...) copies of matrices (..., 3, 3)."""
     return np.moveaxis(np.asarray(matrices).reshape(np.shape(matrices)[:-2] + (9,)), -1, 0)
 
 
+#: The angle metric of matrices, and of the same matrices given entry-first.
+ANGLES = [relative_angle, lambda r1, r2: entries_relative_angle(entries(r1), entries(r2))]
+
+
+@pytest.mark.parametrize('angle', ANGLES, ids=['matrices', 'entries'])
 @given(first=rotations, second=rotations)
-def test_entries_relative_angle_matches_scipy(first, second):
-    got = entries_relative_angle(entries(first.as_matrix()), entries(second.as_matrix()))
-    assert got == pytest.approx((first.inv() * second).magnitude(), abs=1e-12)
+def test_relative_angle_matches_scipy(angle, first, second):
+    got = angle(first.as_matrix(), second.as_matrix())
+    expected = (first.inv() * second).magnitude()
+    assert 0.0 <= got <= np.pi
+    assert got == pytest.approx(expected, abs=1e-12)
 
 
+@pytest.mark.parametrize('angle', ANGLES, ids=['matrices', 'entries'])
 @pytest.mark.parametrize('theta', [0.0, 1e-14, 1e-12, 1e-9, 1e-6, 0.5, np.pi - 1e-6,
                                    np.pi - 1e-9, np.pi - 1e-12, np.pi])
-def test_entries_relative_angle_is_accurate_near_zero_and_pi(theta):
+def test_relative_angle_is_accurate_near_zero_and_pi(angle, theta):
     start = Rotation.from_rotvec([0.3, -0.2, 1.0])
     axis = np.array([1.0, 2.0, -2.0]) / 3.0
     goal = start * Rotation.from_rotvec(theta * axis)
-    got = entries_relative_angle(entries(start.as_matrix()), entries(goal.as_matrix()))
+    got = angle(start.as_matrix(), goal.as_matrix())
     assert got == pytest.approx(theta, rel=1e-6, abs=1e-14)
 
 
