@@ -621,17 +621,17 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
     back, ahead = _piece(slope, steps, bounds)
     here = np.zeros(len(p))
 
-    def at(x):
-        """D and D' (K, P) at the offsets x (K, P): one evaluation for all K."""
-        trial = np.clip(steps + x[..., None] * slope, lo, hi)
+    def at(x, cols):
+        """D and D' (K, C) at the offsets x (K, C) of the points ``cols``: one evaluation."""
+        trial = np.clip(steps[cols] + x[..., None] * slope, lo[cols], hi[cols])
         total, gradient = measure.slopes(
-            *_lines(problem.starts(p + x[..., None] * direction), trial))
+            *_lines(problem.starts(p[cols] + x[..., None] * direction), trial))
         return total, gradient @ direction
 
     # p and a step of twice the radius each way, so that one evaluation finds the descent.
     reaches = np.stack([here, np.minimum(ahead, 2.0 * radius),
                         np.maximum(back, -2.0 * radius)])
-    (d0, d_ahead, d_back), (g0, g_ahead, g_back) = at(reaches)
+    (d0, d_ahead, d_back), (g0, g_ahead, g_back) = at(reaches, np.arange(len(p)))
     forward = g0 < 0
     reach = np.where(forward, reaches[1], reaches[2])
     d1, g1 = np.where(forward, d_ahead, d_back), np.where(forward, g_ahead, g_back)
@@ -646,6 +646,11 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
     # end: the next round looks on to the piece's end.
     open_ = np.where(forward, g1 < 0, g1 > 0) & ~piece_end
     for _ in range(count):
+        # At its piece's end with D falling towards it a point has a = b: it is done (most
+        # of those the second level refines are).
+        cols = np.flatnonzero(b > a)
+        if not cols.size:
+            break
         width = b - a
         secant = a - ga * width / np.where(gb > ga, gb - ga, 1.0)
         tangent = (db - da + ga * a - gb * b) / np.where(ga < gb, ga - gb, -1.0)
@@ -655,7 +660,9 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
         inner[1] = np.where(open_, np.where(forward, ahead, back), inner[1])
         inner[0] = np.where(open_, 0.5 * (inner[1] + reach), inner[0])
         inner = np.stack(inner)
-        for x, d, g in zip(inner, *at(inner)):
+        values, slopes = np.full(inner.shape, np.inf), np.zeros(inner.shape)
+        values[:, cols], slopes[:, cols] = at(inner[:, cols], cols)
+        for x, d, g in zip(inner, values, slopes):
             better = d < best_d
             best_x, best_d = np.where(better, x, best_x), np.minimum(d, best_d)
             left = g < 0
