@@ -31,7 +31,7 @@ a line through the same matrices, so all four transitions share these 8 optima
 """
 
 import copy
-from typing import List, Sequence, Tuple
+from typing import Sequence, Tuple
 
 import numpy as np
 
@@ -202,19 +202,12 @@ class _Measure:
 
     def _terms(self, starts, steps, hessian: bool):
         """Yield per block d (P, B), its derivatives dp and, if asked, dpq (pairs f <= g)."""
-        free = self.coefficients.shape[1]
-        pairs = [(f, g) for f in range(free) for g in range(f, free)] if hessian else []
         for entries, reference, block in self._blocks(starts, steps):
-            c1, c3 = self.coefficients[:, :, None, block]
             d1, d3 = _apply(self.first, entries), _apply(self.last, entries)
-            first = [c1[f] * d1 + c3[f] * d3 for f in range(free)]
-            second = []
-            if pairs:
-                d11, d13, d33 = (_apply(self.first, d1), _apply(self.first, d3),
-                                 _apply(self.last, d3))
-                second = [c1[f] * c1[g] * d11 + (c1[f] * c3[g] + c3[f] * c1[g]) * d13
-                          + c3[f] * c3[g] * d33 for f, g in pairs]
-            yield _norm_derivatives(entries, reference, first, second, self.norm)
+            twice = ((_apply(self.first, d1), _apply(self.first, d3), _apply(self.last, d3))
+                     if hessian else ())
+            yield _norm_derivatives(entries, reference, (d1, d3), twice,
+                                    self.coefficients[:, :, None, block], self.norm)
 
     def slopes(self, starts, steps):
         """D and its gradient (..., F) in the free angles, of lines given as to totals."""
@@ -256,9 +249,37 @@ def _sums(diff: np.ndarray, norm: str) -> np.ndarray:
     return np.abs(diff).reshape((3, 3) + diff.shape[1:]).sum(axis=0 if norm == '1' else 1)
 
 
-def _norm_derivatives(entries: np.ndarray, reference: np.ndarray, first: List[np.ndarray],
-                      second: List[np.ndarray], norm: str):
-    """d, its derivatives dp (F of them) and dpq (pairs f <= g) from those of the entries."""
+def _norm_derivatives(entries: np.ndarray, reference: np.ndarray, turned, twice,
+                      coefficients: np.ndarray, norm: str):
+    """
+    Return d, its derivatives dp (F of them) and dpq (pairs f <= g) from the entries' parts.
+
+    dR/dp_f = c1_f R1 + c3_f R3 with ``turned`` = (R1, R3), R turned by the first and last
+    factors' generators, and likewise the second derivatives from ``twice`` = (R11, R13, R33)
+    (empty: no dpq).  Every sum over the entries is taken of these parts, and only then
+    weighted by ``coefficients`` (2, F, ..., B), which differ by sample alone: that spares
+    forming each derivative's nine entries.
+    """
+    c1, c3 = coefficients
+    pairs = [(f, g) for f in range(len(c1)) for g in range(f, len(c1))] if twice else []
+
+    def along(weights, parts):
+        """Sum over the entries weights times each part."""
+        return [np.sum(weights * part, axis=0) for part in parts]
+
+    def first(sums):
+        return [c1[f] * sums[0] + c3[f] * sums[1] for f in range(len(c1))]
+
+    def second(sums):
+        return [c1[f] * c1[g] * sums[0] + (c1[f] * c3[g] + c3[f] * c1[g]) * sums[1]
+                + c3[f] * c3[g] * sums[2] for f, g in pairs]
+
+    def products():
+        """Sum over the entries dR/dp_f dR/dp_g (pairs f <= g)."""
+        r1, r3 = turned
+        return second([np.sum(r1 * r1, axis=0), np.sum(r1 * r3, axis=0),
+                       np.sum(r3 * r3, axis=0)]) if pairs else []
+
     diff = entries - reference
     if norm in ('1', 'inf'):
         # Where no entry changes sign the largest sum is linear in R: weights +-1 or 0.
@@ -266,28 +287,25 @@ def _norm_derivatives(entries: np.ndarray, reference: np.ndarray, first: List[np
         pick = np.arange(3).reshape((3,) + (1,) * (sums.ndim - 1)) == np.argmax(sums, axis=0)
         chosen = pick[None] if norm == '1' else pick[:, None]
         weights = (np.sign(diff).reshape((3, 3) + diff.shape[1:]) * chosen).reshape(diff.shape)
-        return (np.max(sums, axis=0), [np.sum(weights * e, axis=0) for e in first],
-                [np.sum(weights * e, axis=0) for e in second])
-    free = len(first)
-    pairs = [(f, g) for f in range(free) for g in range(f, free)]
+        return (np.max(sums, axis=0), first(along(weights, turned)),
+                second(along(weights, twice)))
     if norm == SQUARED:
-        return (np.sum(diff * diff, axis=0), [2.0 * np.sum(diff * e, axis=0) for e in first],
-                [2.0 * np.sum(first[f] * first[g] + diff * e, axis=0)
-                 for (f, g), e in zip(pairs, second)])
+        return (np.sum(diff * diff, axis=0), first(along(2.0 * diff, turned)),
+                [2.0 * (m + e) for m, e in zip(products(), second(along(diff, twice)))])
     if norm == 'fro':
         d = np.sqrt(np.sum(diff * diff, axis=0))
         inverse = np.where(d > TINY, 1.0 / np.maximum(d, TINY), 0.0)
-        dp = [np.sum(diff * e, axis=0) * inverse for e in first]
-        dpq = [(np.sum(first[f] * first[g] + diff * e, axis=0) - dp[f] * dp[g]) * inverse
-               for (f, g), e in zip(pairs, second)]
+        dp = [x * inverse for x in first(along(diff, turned))]
+        dpq = [(m + e - dp[f] * dp[g]) * inverse
+               for (f, g), m, e in zip(pairs, products(), second(along(diff, twice)))]
         return d, dp, dpq
     angle = entries_relative_angle(reference, entries)
     sin, cos = np.sin(angle), np.cos(angle)
     inverse = np.where(sin > TINY, 1.0 / np.maximum(sin, TINY), 0.0)
     # cos(angle) = (<G, R> - 1) / 2, so angle' = -<G, R'> / (2 sin(angle)).
-    ap = [-0.5 * np.sum(reference * e, axis=0) * inverse for e in first]
-    apq = [-(0.5 * np.sum(reference * e, axis=0) + cos * ap[f] * ap[g]) * inverse
-           for (f, g), e in zip(pairs, second)]
+    ap = [-0.5 * x * inverse for x in first(along(reference, turned))]
+    apq = [-(0.5 * e + cos * ap[f] * ap[g]) * inverse
+           for (f, g), e in zip(pairs, second(along(reference, twice)))]
     if norm == 'angle':
         return angle, ap, apq
     half_sin, half_cos = np.sin(0.5 * angle), np.cos(0.5 * angle)
