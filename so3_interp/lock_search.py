@@ -518,12 +518,13 @@ def _compass(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
     angles = np.arange(8) * (np.pi / 4)
     directions = np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (8, 2)
     size = np.full(len(p), COMPASS[0])
+    each_lo, each_hi = np.repeat(lo, 8, axis=0), np.repeat(hi, 8, axis=0)
     for _ in range(COMPASS[1]):
         # A direction that leaves the piece stops at its end, or slides along it: the best
         # member often lies on a jump's line.
         delta = _feasible((size[:, None, None] * directions).reshape(-1, 2),
-                          np.repeat(steps, 8, axis=0), np.repeat(lo, 8, axis=0),
-                          np.repeat(hi, 8, axis=0), problem.S).reshape(len(p), 8, 2)
+                          np.repeat(steps, 8, axis=0), each_lo, each_hi,
+                          problem.S).reshape(len(p), 8, 2)
         trial_p = p[:, None, :] + delta
         trial_steps = np.clip(steps[:, None, :] + delta @ problem.S.T, lo[:, None], hi[:, None])
         values = measure.totals(*_lines(problem.starts(trial_p), trial_steps, axis=1))
