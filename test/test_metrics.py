@@ -69,7 +69,9 @@ def test_one_and_inf_norms_differ_as_column_and_row_sums():
 
 @pytest.mark.parametrize('norm', NORMS)
 def test_distance_broadcasts(norm):
-    path = Rotation.from_rotvec(np.linspace(-2, 2, 4 * 5 * 3).reshape(4, 5, 3)).as_matrix()
+    # Flat for scipy: before 1.16 a Rotation holds one axis of rotations at most.
+    flat = Rotation.from_rotvec(np.linspace(-2, 2, 4 * 5 * 3).reshape(-1, 3)).as_matrix()
+    path = flat.reshape(4, 5, 3, 3)
     reference = Rotation.from_rotvec([0.1, 0.2, 0.3]).as_matrix()
     got = distance(path, reference, norm)
     assert got.shape == (4, 5)

@@ -129,11 +129,12 @@ def test_quaternion_from_matrix_near_identity(theta):
 
 
 def test_quaternion_from_matrix_is_vectorized():
-    rotations = Rotation.from_rotvec(np.linspace(-3.0, 3.0, 24).reshape(2, 4, 3))
-    got = quaternion_from_matrix(rotations.as_matrix())
+    # Flat for scipy: before 1.16 a Rotation holds one axis of rotations at most.
+    rotations = Rotation.from_rotvec(np.linspace(-3.0, 3.0, 24).reshape(-1, 3))
+    got = quaternion_from_matrix(rotations.as_matrix().reshape(2, 4, 3, 3))
     assert got.shape == (2, 4, 4)
     assert np.all(got[..., 3] >= 0)
-    expected = rotations.as_quat()
+    expected = rotations.as_quat().reshape(2, 4, 4)
     for index in np.ndindex(2, 4):
         assert same_up_to_sign(got[index], expected[index], atol=1e-14)
 

@@ -27,7 +27,8 @@ def test_profiles_go_from_0_to_1_and_their_derivatives_are_consistent(name):
     np.testing.assert_allclose(fd_speed, speed[1:-1], atol=1e-7)
     np.testing.assert_allclose(fd_acceleration[corners], acceleration[1:-1][corners], atol=1e-5)
     # The area under sigma' is the whole path.
-    assert np.trapezoid(speed, U) == pytest.approx(1.0, abs=1e-4)
+    # The trapezoidal rule by hand: numpy 1.26 (Jazzy's) has no np.trapezoid.
+    assert np.sum(0.5 * (speed[1:] + speed[:-1]) * np.diff(U)) == pytest.approx(1.0, abs=1e-4)
 
 
 @pytest.mark.parametrize('name', ('cubic', 'quintic', 'trapezoidal'))
