@@ -573,9 +573,9 @@ def _along_ends(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.n
         line_steps = trial_steps[pick, rows].reshape(-1, 3)
         wide = [np.tile(end, (ALONG_STARTS, 1)) for end in ends]
         spacing = np.max(ahead - back) / (ALONG - 1)
-        points = int(np.clip(ZOOM[1] // measure.t.size, *ZOOM[2:]))
         line_p, line_steps, line_total, spacing = _zoom(
-            problem, measure, line_p, line_steps, wide, direction, 2.0 * spacing, points)
+            problem, measure, line_p, line_steps, wide, direction, 2.0 * spacing,
+            _members(measure))
         best = np.argmin(line_total.reshape(ALONG_STARTS, -1), axis=0) * on_end.size + rows
         line_p, line_steps, line_total = _close_in(problem, measure, line_p[best],
                                                    line_steps[best], ends, direction, spacing)
@@ -694,6 +694,11 @@ def _bracket(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
     return p + best_x[:, None] * direction, best_steps, best_d
 
 
+def _members(measure: _Measure) -> int:
+    """Members per start of a zoom on ``measure``'s samples, within ZOOM's budget."""
+    return int(np.clip(ZOOM[1] // measure.t.size, *ZOOM[2:]))
+
+
 def _close_in(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
               bounds, direction: np.ndarray, spacing: float):
     """On a line: the best of ZOOM[2] members within ``spacing``, then the bracket."""
@@ -742,9 +747,9 @@ def _one_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, boun
     Return its free angle (8, 1) and steps (8, 3).
     """
     level = measure(LEVELS[0][0])
-    points = int(np.clip(ZOOM[1] // level.t.size, *ZOOM[2:]))
     axis = np.ones(1)
-    p, steps, total, spacing = _zoom(problem, level, p, steps, bounds, axis, ZOOM[0], points)
+    p, steps, total, spacing = _zoom(problem, level, p, steps, bounds, axis, ZOOM[0],
+                                     _members(level))
     p, steps, lo, hi = _best_of_each(total, p, steps, *bounds)
     p, steps, _ = _close_in(problem, level, p, steps, (lo, hi), axis, spacing)
     if samples > level.t.size:
