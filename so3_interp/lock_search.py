@@ -64,9 +64,11 @@ SHIFT = 0.05
 #: so that one a rounding of the input opens up (two jumps that coincide for the exact
 #: input) does not change the answer.
 EDGE = 1e-6
-#: The compass search's first distance (rad), its rounds, and the samples per start it may
-#: measure for its starts (two free angles).
-COMPASS = (0.02, 18, 32)
+#: The compass search's first distance (rad), its rounds at least and at most, and per
+#: combination its samples per start and its samples times starts per round: few samples
+#: give D more kinks and narrow valleys, so there it runs from more starts, and for more
+#: rounds, at about the cost it has at N = 100 (two free angles).
+COMPASS = (0.02, (18, 36), 32, 1800)
 #: The zoom around each start (one free angle): its half width (rad), its members'
 #: matrices at most (members times samples), and its members at least and at most.
 ZOOM = (2 * TWO_PI / GRID[0], 800, 9, 33)
@@ -505,9 +507,9 @@ def _refine(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarr
 
 
 def _compass(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndarray,
-             bounds, total: np.ndarray):
+             bounds, total: np.ndarray, rounds: int):
     """
-    Two free angles: a compass search from p, whose D is ``total``; return as _refine.
+    Two free angles: ``rounds`` of a compass search from p (D ``total``); return as _refine.
 
     Newton (:func:`_refine`) stalls at the vertex of a cone, which the norms 1 and inf give
     where a line can follow the geodesic; the compass search tries 8 directions at a
@@ -519,7 +521,7 @@ def _compass(problem: _Problem, measure: _Measure, p: np.ndarray, steps: np.ndar
     directions = np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (8, 2)
     size = np.full(len(p), COMPASS[0])
     each_lo, each_hi = np.repeat(lo, 8, axis=0), np.repeat(hi, 8, axis=0)
-    for _ in range(COMPASS[1]):
+    for _ in range(rounds):
         # A direction that leaves the piece stops at its end, or slides along it: the best
         # member often lies on a jump's line.
         delta = _feasible((size[:, None, None] * directions).reshape(-1, 2),
@@ -774,8 +776,9 @@ def _two_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, boun
     # With few samples D has more kinks, and the best start's basin is less often the best
     # one: the compass search then runs from more starts, at the same cost in matrices.
     count = int(np.clip(COMPASS[2] // level.t.size, 1, len(p) // 8))
+    rounds = int(np.clip(COMPASS[3] // (count * level.t.size), *COMPASS[1]))
     p, steps, total, lo, hi = _best_of_each(total, p, steps, total, *bounds, count=count)
-    p, steps, total = _compass(problem, level, p, steps, (lo, hi), total)
+    p, steps, total = _compass(problem, level, p, steps, (lo, hi), total, rounds)
     p, steps, total = _along_ends(problem, level, p, steps, (lo, hi), total)
     p, steps, total, lo, hi = _best_of_each(total, p, steps, total, lo, hi)
     vertex, vertex_steps, _ = _refine(problem, level.in_norm(SQUARED), p, steps, (lo, hi),
