@@ -18,9 +18,9 @@ piece and jumps between them.  The search:
    towards a jump;
 3. with two (:func:`_two_free`), Newton steps in a trust region with D's exact gradient and
    Hessian from every start, then a compass search (:func:`_compass`) from the best of each
-   combination (from more when few samples make D kinky), both sliding along a piece's
-   end; where the compass search ends on a piece's end, the search of step 2 along it
-   (:func:`_along_ends`), as the zoom and the bracket work on any line;
+   combination (from more, and for more rounds, where few samples make D kinky), both
+   sliding along a piece's end; where the compass search ends on a piece's end, the search
+   of step 2 along it (:func:`_along_ends`), as the zoom and the bracket work on any line;
 4. refines once more on more samples (:data:`LEVELS`).
 
 The levels' sample counts are capped, so beyond them the search costs the same at any N;
