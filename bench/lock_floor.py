@@ -6,7 +6,7 @@ For one sequence and N (item 5's pairs of ``bench/run.py``, norm ``1``) it print
 to the regular plan: the locked plans, their search (``lock_search.best_lines``) and what
 remains of them without it; one evaluation of D, and of D and D', of 1 and of 8 lines on
 min(N, 129) samples (the search's first level); and the scan that starts the search.  The
-targets of 2x (one end locked) and 3x (both) leave the search 1 and 2 regular plans, less
+targets, 2x (one end locked) and 3x (both) the regular plan, leave the search that much less
 what the locked plan costs besides it.  It prints figures and asserts nothing:
 
     python3 bench/lock_floor.py [--sequence ZYZ] [--samples 100]

@@ -774,7 +774,8 @@ def _two_free(problem: _Problem, measure, p: np.ndarray, steps: np.ndarray, boun
     p, steps, total = _refine(problem, level, p, steps, bounds,
                               np.full(len(p), TWO_PI / GRID[1]), LEVELS[0][1])
     # With few samples D has more kinks, and the best start's basin is less often the best
-    # one: the compass search then runs from more starts, at the same cost in matrices.
+    # one: the compass search then runs from more starts and for more rounds, measuring no
+    # more matrices than at N = 100.
     count = int(np.clip(COMPASS[2] // level.t.size, 1, len(p) // 8))
     rounds = int(np.clip(COMPASS[3] // (count * level.t.size), *COMPASS[1]))
     p, steps, total, lo, hi = _best_of_each(total, p, steps, total, *bounds, count=count)
