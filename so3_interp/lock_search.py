@@ -67,7 +67,7 @@ EDGE = 1e-6
 #: The compass search's first distance (rad), its rounds at least and at most, and per
 #: combination its samples per start and its samples times starts per round: few samples
 #: give D more kinks and narrow valleys, so there it runs from more starts, and for more
-#: rounds, at about the cost it has at N = 100 (two free angles).
+#: rounds, measuring no more matrices than at N = 100 (two free angles).
 COMPASS = (0.02, (18, 36), 32, 1800)
 #: The zoom around each start (one free angle): its half width (rad), its members'
 #: matrices at most (members times samples), and its members at least and at most.
