@@ -5,7 +5,7 @@ The lock search's answers on random locked pairs against the tests' brute force.
 Each pair draws a sequence (all 12), intrinsic or extrinsic, and locked ends at random lock
 values (``--free 2``: both ends; ``--free 1``: the start or the goal, the other end
 regular).  For each of the 8 combinations the excess of the candidate's total over the best
-member the brute force of ``test/test_lock_search.py`` finds is printed, relative to
+member the brute force of ``test/comparison/test_lock_search.py`` finds is printed, relative to
 max(1, best), with counts of the cells above 1e-6 and 1e-4.  It prints figures and asserts
 nothing; the brute force takes seconds per pair, and it needs the test extras (scipy):
 
@@ -18,7 +18,7 @@ import sys
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # the checkout's package, installed or not
-sys.path.insert(0, str(ROOT / 'test'))  # the brute force and its helpers
+sys.path.insert(0, str(ROOT / 'test' / 'comparison'))  # the brute force and its helpers
 
 import numpy as np  # noqa: E402
 import test_lock_search as oracle  # noqa: E402

@@ -25,10 +25,10 @@ import numpy as np  # noqa: E402
 from run import locked_requests, median_times, table  # noqa: E402
 
 from so3_interp import lock_search, plan  # noqa: E402, I100
-from so3_interp.euler import GimbalLock, solve_euler  # noqa: E402
-from so3_interp.geodesic import relative_rotation_vector, sample_times  # noqa: E402
-from so3_interp.quaternions import matrix_from_quaternion  # noqa: E402
-from so3_interp.sequences import SEQUENCES  # noqa: E402
+from so3_interp.paths.geodesic import relative_rotation_vector, sample_times  # noqa: E402
+from so3_interp.rotations.euler import GimbalLock, solve_euler  # noqa: E402
+from so3_interp.rotations.quaternions import matrix_from_quaternion  # noqa: E402
+from so3_interp.rotations.sequences import SEQUENCES  # noqa: E402
 
 NORM = '1'
 

@@ -46,9 +46,9 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from so3_interp.node import (distance_message, fill_poses, Interpolator, LATCHED, report_message,
-                             spin)
 from so3_interp.planner import plan, PlanRequest
+from so3_interp.ros.node import (distance_message, fill_poses, Interpolator, LATCHED,
+                                 report_message, spin)
 from std_msgs.msg import Float64MultiArray, Header
 
 SAMPLES = 100

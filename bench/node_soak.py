@@ -34,11 +34,11 @@ import numpy as np
 from rcl_interfaces.srv import SetParameters
 import rclpy
 from rclpy.parameter import Parameter
-from so3_interp.compare import PARAMETERIZATIONS
-from so3_interp.euler import euler_to_matrix
+from so3_interp.comparison.candidates import PARAMETERIZATIONS
 from so3_interp.planner import plan, PlanRequest
-from so3_interp.quaternions import quaternion_from_matrix
-from so3_interp.sequences import ABA_SEQUENCES, SEQUENCES
+from so3_interp.rotations.euler import euler_to_matrix
+from so3_interp.rotations.quaternions import quaternion_from_matrix
+from so3_interp.rotations.sequences import ABA_SEQUENCES, SEQUENCES
 
 IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
 #: Boundary kinds and their shares of the requests.

@@ -15,7 +15,7 @@ from typing import Callable, Optional, Sequence
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from so3_interp.ros_env import local_ros_environment  # noqa: E402
+from so3_interp.ros.environment import local_ros_environment  # noqa: E402
 
 os.environ.update(local_ros_environment(ROOT, os.getpid(), os.environ))
 
@@ -25,7 +25,7 @@ from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 
 #: The node's main(), the entry point of `ros2 run so3_interp interpolator` and so3-interp-node.
-NODE_CODE = 'import sys; from so3_interp.node import main; sys.exit(main())'
+NODE_CODE = 'import sys; from so3_interp.ros.node import main; sys.exit(main())'
 
 
 def start_node(namespace: str, *parameters: str, capture: bool = False) -> subprocess.Popen:

@@ -43,8 +43,8 @@ from scipy.spatial.transform import Rotation, Slerp  # noqa: E402
 import so3_interp  # noqa: E402, I100
 from so3_interp import (compare, euler_to_matrix, plan, PlanRequest,  # noqa: E402
                         quaternion_from_matrix, SEQUENCES)
-from so3_interp.rates import candidate_rates  # noqa: E402
-from so3_interp.timing import time_path  # noqa: E402
+from so3_interp.trajectory.rates import candidate_rates  # noqa: E402
+from so3_interp.trajectory.timing import time_path  # noqa: E402
 
 THESIS = ('ZYZ', (30.0, 50.0, 70.0), (70.0, 150.0, 80.0))
 #: Unit quaternions (x, y, z, w), as a ROS pose carries them: regular for every sequence.
@@ -337,8 +337,9 @@ def bench_planner(quick: bool) -> str:
     return ('### 4. planner.plan, one request as the node makes it (N = 100), no ROS\n\n'
             + table(['request', 'median ms', 'rates and timing ms',
                      'ratio to the plan without them', 'target <= 1.3'], rows)
-            + '\n\nRates and timing: so3_interp.timing.time_path with'
-            ' so3_interp.rates.candidate_rates, timed alone; the ratio is plan / (plan - it).')
+            + '\n\nRates and timing: so3_interp.trajectory.timing.time_path with'
+            ' so3_interp.trajectory.rates.candidate_rates, timed alone; the ratio is'
+            ' plan / (plan - it).')
 
 
 def locked_requests(sequence: str, samples: int):

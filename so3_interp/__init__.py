@@ -1,19 +1,19 @@
 """
 so3_interp: straight lines in rotation parameterizations against the SO(3) geodesic.
 
-The numpy core needs no ROS; :mod:`so3_interp.node` is the ROS 2 adapter.
+The layers, each a subpackage that imports only from those before it: ``rotations`` ->
+``paths`` -> ``comparison`` -> ``trajectory`` -> ``planner`` (one request, one plan) and
+``study`` (random pairs).  The adapters ``cli`` (the ``so3-interp`` command) and ``ros`` (the
+ROS 2 node) sit on top; nothing imports them.  The names below are the public Python API.
 """
 
-from .axis_angle import axis_angle_from_matrix, exp, log, matrix_from_axis_angle
-from .compare import Candidate, compare, Comparison, PARAMETERIZATIONS
-from .euler import euler_to_matrix, gimbal_family, gimbal_lock, GimbalLock, matrix_to_euler
-from .geodesic import geodesic, sample_times
-from .lines import COMBINATIONS, TRANSITIONS
-from .metrics import distance, NORMS, path_length
+from .comparison import Candidate, compare, Comparison, PARAMETERIZATIONS
+from .paths import COMBINATIONS, distance, geodesic, NORMS, path_length, sample_times, TRANSITIONS
 from .planner import Plan, plan, PlanRequest
-from .quaternions import matrix_from_quaternion, quaternion_from_matrix
-from .rotations import check_rotation, elementary, project_to_so3, relative_angle
-from .sequences import SEQUENCES
+from .rotations import (axis_angle_from_matrix, check_rotation, elementary, euler_to_matrix, exp,
+                        gimbal_family, gimbal_lock, GimbalLock, log, matrix_from_axis_angle,
+                        matrix_from_quaternion, matrix_to_euler, project_to_so3,
+                        quaternion_from_matrix, relative_angle, SEQUENCES)
 
 __all__ = [
     'axis_angle_from_matrix', 'Candidate', 'check_rotation', 'COMBINATIONS', 'compare',

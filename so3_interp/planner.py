@@ -2,9 +2,9 @@
 ROS-free planning: a plain request in, the sampled plan and its report out as plain data.
 
 This holds everything the node does apart from ROS plumbing: validation, the choice of the
-candidate, the samples, their timing and rates (:mod:`so3_interp.timing`,
-:mod:`so3_interp.rates`) and the report.  :func:`plan` never raises on bad input; it answers
-with ``level == "ERROR"``, empty samples and the reason.
+candidate, the samples, their timing and rates (:mod:`so3_interp.trajectory.timing`,
+:mod:`so3_interp.trajectory.rates`) and the report.  :func:`plan` never raises on bad input;
+it answers with ``level == "ERROR"``, empty samples and the reason.
 """
 
 from dataclasses import dataclass, field
@@ -14,16 +14,17 @@ from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
-from .compare import compare_rotations, Comparison, MAX_SAMPLES, PARAMETERIZATIONS
-from .geodesic import geodesic_quaternions, sample_times
-from .lines import COMBINATIONS, TRANSITIONS
-from .metrics import distance, NORMS
-from .near_lock import check_lock_tolerance, LOCK_TOLERANCE
-from .quaternions import (canonical_quaternion, matrix_from_quaternion, normalize_quaternion,
-                          quaternion_from_rotation, same_hemisphere, UNIT_TOL)
-from .rates import candidate_path, candidate_rates
-from .timing import MAX_DURATION, PROFILES, time_path, Timed
-from .validation import choice, describe, exact, integer
+from .comparison.candidates import compare_rotations, Comparison, MAX_SAMPLES, PARAMETERIZATIONS
+from .comparison.near_lock import check_lock_tolerance, LOCK_TOLERANCE
+from .paths.geodesic import geodesic_quaternions, sample_times
+from .paths.lines import COMBINATIONS, TRANSITIONS
+from .paths.metrics import distance, NORMS
+from .rotations.quaternions import (canonical_quaternion, matrix_from_quaternion,
+                                    normalize_quaternion, quaternion_from_rotation,
+                                    same_hemisphere, UNIT_TOL)
+from .rotations.validation import choice, describe, exact, integer
+from .trajectory.rates import candidate_path, candidate_rates
+from .trajectory.timing import MAX_DURATION, PROFILES, time_path, Timed
 
 
 @dataclass(frozen=True)
@@ -40,7 +41,7 @@ class PlanRequest:
     tolerance: float = 0.0  # largest geodesic-angle deviation allowed (rad); 0: no limit
     start_position: Sequence[float] = (0.0, 0.0, 0.0)
     goal_position: Sequence[float] = (0.0, 0.0, 0.0)
-    timing: str = 'linear'  # the profile s(tau), see so3_interp.timing
+    timing: str = 'linear'  # the profile s(tau), see so3_interp.trajectory.timing
     duration: float = 1.0  # T (s), unless a limit needs longer
     max_angular_velocity: float = 0.0  # rad/s; 0: no limit
     max_angular_acceleration: float = 0.0  # rad/s^2; 0: no limit

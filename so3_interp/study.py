@@ -13,13 +13,13 @@ from typing import Callable, Dict, Optional
 
 import numpy as np
 
-from .compare import euler_candidates, MAX_SAMPLES, tied_best
-from .geodesic import geodesic_path, relative_rotation_vector, sample_times
-from .lines import quaternion_line, rotation_vector_line
-from .metrics import distance, NORMS
-from .quaternions import matrix_from_quaternion
-from .sequences import SEQUENCES
-from .validation import choice, integer
+from .comparison.candidates import euler_candidates, MAX_SAMPLES, tied_best
+from .paths.geodesic import geodesic_path, relative_rotation_vector, sample_times
+from .paths.lines import quaternion_line, rotation_vector_line
+from .paths.metrics import distance, NORMS
+from .rotations.quaternions import matrix_from_quaternion
+from .rotations.sequences import SEQUENCES
+from .rotations.validation import choice, integer
 
 STUDY_PARAMETERIZATIONS = SEQUENCES + ('rotation_vector', 'quaternion')
 MAX_PAIRS = 1_000_000

@@ -5,7 +5,7 @@ from pathlib import Path
 
 from hypothesis import HealthCheck, Phase, settings
 import pytest
-from so3_interp.ros_env import local_ros_environment
+from so3_interp.ros.environment import local_ros_environment
 
 # Before any test module loads rclpy, and inherited by the nodes the tests start: DDS on
 # loopback, in a domain of this run's own (SO3_INTERP_DOMAIN_ID chooses one).

@@ -74,7 +74,7 @@ def test_colcon_build_installs_the_node_marker_manifest_and_config(tmp_path):
     missing = [path for path in INSTALLED if not (prefix / path).is_file()]
     assert not missing, f'not installed under {prefix}: {missing}'
     entry_points = next(prefix.glob('lib/python*/site-packages/*.egg-info/entry_points.txt'))
-    assert 'interpolator = so3_interp.node:main' in entry_points.read_text()
+    assert 'interpolator = so3_interp.ros.node:main' in entry_points.read_text()
 
 
 def test_pip_gets_so3_interp_node_and_no_generic_interpolator(tmp_path):
@@ -83,6 +83,6 @@ def test_pip_gets_so3_interp_node_and_no_generic_interpolator(tmp_path):
                              str(tmp_path)], cwd=ROOT, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     scripts = (next(tmp_path.glob('*.egg-info')) / 'entry_points.txt').read_text()
-    assert 'so3-interp-node = so3_interp.node:main' in scripts
-    assert 'so3-interp = so3_interp.cli:main' in scripts
+    assert 'so3-interp-node = so3_interp.ros.node:main' in scripts
+    assert 'so3-interp = so3_interp.cli.main:main' in scripts
     assert 'interpolator' not in scripts

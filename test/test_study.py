@@ -5,11 +5,12 @@ import io
 import numpy as np
 import pytest
 
-from so3_interp import cli, study
-from so3_interp.compare import compare, tied_best
-from so3_interp.lines import COMBINATIONS, TRANSITIONS
-from so3_interp.rotations import check_rotation, relative_angle
-from so3_interp.sequences import SEQUENCES
+from so3_interp import study
+from so3_interp.cli import main as cli
+from so3_interp.comparison.candidates import compare, tied_best
+from so3_interp.paths.lines import COMBINATIONS, TRANSITIONS
+from so3_interp.rotations.matrices import check_rotation, relative_angle
+from so3_interp.rotations.sequences import SEQUENCES
 
 LABELS = [f'{t} {c}' for t in TRANSITIONS for c in COMBINATIONS]
 

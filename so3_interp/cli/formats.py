@@ -1,0 +1,217 @@
+"""
+What the command line prints: aligned tables with fixed decimals, CSV and JSON.
+
+Angles are converted to degrees here and only here (``degrees=True``); distances d and
+totals D stay in the norm's own units (radians for ``--norm angle``).  JSON and CSV carry
+full-precision floats.
+"""
+
+from collections import Counter
+import csv
+import io
+import json
+from typing import Dict, List, Optional
+
+import numpy as np
+
+from ..comparison.candidates import Candidate, Comparison, tied_best
+from ..paths.lines import COMBINATIONS, TRANSITIONS
+from ..planner import Plan
+from ..rotations.quaternions import quaternion_from_matrix
+from ..study import Study, STUDY_PARAMETERIZATIONS
+
+LABELS = tuple(f'{t} {c}' for t in TRANSITIONS for c in COMBINATIONS)
+ANGLE_NAMES = ('alpha', 'beta', 'phi')
+
+
+def to_json(document: dict) -> str:
+    """Serialize on one line with full-precision floats; NaN or Inf would be a bug: raise."""
+    return json.dumps(document, allow_nan=False) + '\n'
+
+
+def _angles(values, degrees: bool) -> np.ndarray:
+    return np.degrees(values) if degrees else np.asarray(values, dtype=np.float64)
+
+
+def _unit(degrees: bool) -> str:
+    return 'deg' if degrees else 'rad'
+
+
+def _lock(lock, degrees: bool) -> Optional[dict]:
+    """Describe the gimbal-lock family of one end; None where the end is regular."""
+    if not lock.singular:
+        return None
+    return {'middle': float(_angles(lock.middle, degrees)),
+            'fixed': 'alpha + phi' if lock.sign > 0 else 'alpha - phi',
+            'value': float(_angles(lock.invariant, degrees))}
+
+
+def _end(comparison: Comparison, end: str, kind: str, degrees: bool) -> dict:
+    matrix = getattr(comparison, end)
+    sets = _angles(getattr(comparison, f'{end}_sets'), degrees)
+    letter = 'A' if end == 'start' else 'B'
+    return {'input': kind, 'matrix': matrix.tolist(),
+            'quaternion': quaternion_from_matrix(matrix).tolist(),
+            'sets': {f'{i + 1}{letter}': sets[i].tolist() for i in range(2)},
+            'singular': bool(getattr(comparison, f'{end}_lock').singular),
+            'gimbal_lock': _lock(getattr(comparison, f'{end}_lock'), degrees),
+            'lock_offset': float(_angles(getattr(comparison, f'{end}_offset'), degrees))}
+
+
+def comparison_document(comparison: Comparison, kinds, alternatives: Dict[str, float],
+                        degrees: bool) -> dict:
+    """Return the JSON object of ``compare``."""
+    table = comparison.table
+    best = comparison.best
+    ties = tied_best(table.ravel())
+    return {
+        'sequence': comparison.parameterization, 'norm': comparison.norm,
+        'samples': comparison.samples, 'degrees': degrees,
+        'start': _end(comparison, 'start', kinds[0], degrees),
+        'goal': _end(comparison, 'goal', kinds[1], degrees),
+        'geodesic_angle': float(_angles(comparison.geodesic_angle, degrees)),
+        'antipodal': comparison.antipodal,
+        'table': {t: {c: float(table[i, j]) for j, c in enumerate(COMBINATIONS)}
+                  for i, t in enumerate(TRANSITIONS)},
+        'best': {'transition': best.transition, 'combination': best.combination,
+                 'total': best.total},
+        'tied_best': [label for label, tie in zip(LABELS, ties) if tie],
+        'alternatives': alternatives,
+    }
+
+
+def _aligned(rows: List[List[str]]) -> str:
+    """Left-align the first column, right-align the others."""
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    lines = ['  '.join([row[0].ljust(widths[0])]
+                       + [cell.rjust(width) for cell, width in zip(row[1:], widths[1:])])
+             for row in rows]
+    return '\n'.join(line.rstrip() for line in lines) + '\n'
+
+
+def _triple(values) -> str:
+    return '(' + ', '.join(f'{v:.4f}' for v in values) + ')'
+
+
+def comparison_text(document: dict) -> str:
+    """Return the human report of ``compare``: ends, flags and the 4 x 8 table."""
+    unit = _unit(document['degrees'])
+    out = [f"{document['sequence']} Euler angles (intrinsic), norm {document['norm']},"
+           f" N = {document['samples']} samples; angles in"
+           f" {'degrees' if document['degrees'] else 'radians'}"]
+    for end in ('start', 'goal'):
+        info = document[end]
+        sets = '   '.join(f'{name} = {_triple(v)}' for name, v in info['sets'].items())
+        out.append(f'{end + ":":6} {sets}')
+        lock = info['gimbal_lock']
+        if lock:
+            out.append(f"{'':6} gimbal lock: middle angle {lock['middle']:.4f}, only"
+                       f" {lock['fixed']} = {lock['value']:.4f} is fixed; each candidate"
+                       ' uses its best member of the family')
+            if info['lock_offset'] > 0:
+                out.append(f"{'':6} within the lock tolerance: moved"
+                           f" {info['lock_offset']:.3g} {unit} onto the lock")
+    out.append(f"geodesic angle {document['geodesic_angle']:.4f} {unit}"
+               + ('; ANTIPODAL: two geodesics are equally short, log picks one'
+                  if document['antipodal'] else ''))
+    best = f"{document['best']['transition']} {document['best']['combination']}"
+    out.append('')
+    out.append('Total distance D = sum of d(t_i), as thesis Table 5.1; * marks the best')
+    rows = [[''] + [f'{c} ' for c in COMBINATIONS]]
+    for transition, row in document['table'].items():
+        rows.append([transition] + [f'{v:.4f}' + ('*' if f'{transition} {c}' == best else ' ')
+                                    for c, v in row.items()])
+    out.append(_aligned(rows).rstrip('\n'))
+    others = [label for label in document['tied_best'] if label != best]
+    out.append('')
+    out.append(f"best: {best}, D = {document['best']['total']:.4f}"
+               + (f" (tied with {', '.join(others)})" if others else ''))
+    out.append('other parameterizations: ' + ', '.join(
+        f'{name} D = {total:.4f}' for name, total in document['alternatives'].items()))
+    return '\n'.join(out) + '\n'
+
+
+#: The rate columns of ``path`` after d: time tau (s), omega (rad/s or deg/s), |alpha|.
+RATE_NAMES = ('tau', 'omega_x', 'omega_y', 'omega_z', 'angular_acceleration_norm')
+
+
+def path_rows(result: Plan, degrees: bool) -> List[dict]:
+    """
+    Return one dict per sample: t, quaternion (x, y, z, w), angles or None, d and the rates.
+
+    The rates are tau, omega and |alpha|, in the fixed frame, per second in the angles' unit.
+    """
+    angles = None if result.angles is None else _angles(result.angles, degrees)
+    omega = _angles(result.angular_velocity, degrees)
+    alpha = _angles(np.linalg.norm(result.angular_acceleration, axis=-1), degrees)
+    return [{'t': float(t), 'quaternion': q.tolist(),
+             'angles': None if angles is None else angles[i].tolist(), 'd': float(d),
+             'tau': float(tau), 'omega': omega[i].tolist(),
+             'angular_acceleration_norm': float(alpha[i])}
+            for i, (t, q, d, tau) in enumerate(zip(result.t, result.quaternions,
+                                                   result.distances, result.tau))]
+
+
+def path_document(result: Plan, candidate: Candidate, degrees: bool) -> dict:
+    """Return the JSON object of ``path``; ``candidate`` is the one ``result`` samples."""
+    comparison = result.comparison
+    return {'parameterization': comparison.parameterization,
+            'transition': candidate.transition, 'combination': candidate.combination,
+            'norm': comparison.norm, 'samples': comparison.samples, 'degrees': degrees,
+            'total': candidate.total, 'max': candidate.max,
+            'geodesic_angle': float(_angles(comparison.geodesic_angle, degrees)),
+            'timing': dict(result.report)['timing'], 'duration': result.duration,
+            'peak_angular_velocity': float(_angles(result.peak_angular_velocity, degrees)),
+            'peak_angular_acceleration': float(_angles(result.peak_angular_acceleration,
+                                                       degrees)),
+            'rows': path_rows(result, degrees)}
+
+
+def path_csv(result: Plan, degrees: bool) -> str:
+    """Return the path as CSV: t, x, y, z, w, the angles where there are any, d, the rates."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator='\n')
+    euler = result.angles is not None
+    writer.writerow(['t', 'x', 'y', 'z', 'w'] + (list(ANGLE_NAMES) if euler else []) + ['d']
+                    + list(RATE_NAMES))
+    for row in path_rows(result, degrees):
+        writer.writerow([repr(v) for v in [row['t'], *row['quaternion'],
+                                           *(row['angles'] or []), row['d'], row['tau'],
+                                           *row['omega'], row['angular_acceleration_norm']]])
+    return buffer.getvalue()
+
+
+def study_document(study: Study) -> dict:
+    """Return the JSON object of ``study``."""
+    summary = study.summary()
+    for name, row in summary.items():
+        index = study.best_index.get(name)
+        row['not_1a1b_sss_fraction'] = None if index is None \
+            else row['not_1a1b_sss'] / study.pairs
+        row['best_counts'] = None if index is None else {
+            LABELS[i]: int(n) for i, n in sorted(Counter(index.tolist()).items())}
+    return {'pairs': study.pairs, 'seed': study.seed, 'samples': study.samples,
+            'norm': study.norm, 'parameterizations': summary}
+
+
+def study_text(document: dict) -> str:
+    """Return the human table of ``study``."""
+    rows = [['parameterization', 'mean', 'median', 'p95', 'max', 'not 1A1B SSS',
+             'most often instead', '1A1B SSS mean', 'wins']]
+    for name in STUDY_PARAMETERIZATIONS:
+        row = document['parameterizations'][name]
+        counts = dict(row['best_counts'] or {})
+        counts.pop(LABELS[0], None)
+        instead = max(counts.items(), key=lambda item: item[1]) if counts else None
+        rows.append([name] + [f'{row[k]:.4f}' for k in ('mean', 'median', 'p95', 'max')] + [
+            'n/a' if row['not_1a1b_sss'] is None else
+            f"{row['not_1a1b_sss']} ({100.0 * row['not_1a1b_sss_fraction']:.1f}%)",
+            f'{instead[0]} ({instead[1]})' if instead else 'n/a',
+            'n/a' if row['sss_mean'] is None else f"{row['sss_mean']:.4f}", str(row['wins'])])
+    head = (f"{document['pairs']} Haar-uniform random pairs, seed {document['seed']},"
+            f" N = {document['samples']} samples, norm {document['norm']}\n"
+            'mean ... max: D of the best candidate; not 1A1B SSS: pairs where another candidate'
+            ' is better\n1A1B SSS mean: the mean D if one always takes 1A1B SSS\n'
+            'wins: pairs where this parameterization has the lowest D of all'
+            f' {len(STUDY_PARAMETERIZATIONS)}\n\n')
+    return head + _aligned(rows)

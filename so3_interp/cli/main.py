@@ -1,0 +1,295 @@
+"""
+The so3-interp command line: the thesis experiment, sampled paths, a random-pair study.
+
+``so3-interp compare`` prints the 4 x 8 table of thesis Table 5.1 for two boundary
+orientations, ``so3-interp path`` the samples of one candidate path, ``so3-interp study``
+the best candidate's distance over random pairs for every parameterization.  All the math
+is the core's; this module parses, calls and prints.  No ROS is imported on this path.
+Bad arguments give one line on stderr and exit code 2.
+"""
+
+import argparse
+import math
+import os
+import sys
+import time
+from typing import Callable, List, Optional, TextIO
+
+from . import formats, plots
+from .args import (add_boundaries, boundary, check_output, euler_sequence, Parser,
+                   write_atomic)
+from .. import study
+from ..comparison.candidates import compare, MAX_SAMPLES, PARAMETERIZATIONS
+from ..comparison.near_lock import check_lock_tolerance, LOCK_TOLERANCE, MAX_LOCK_TOLERANCE
+from ..paths.lines import COMBINATIONS, TRANSITIONS
+from ..paths.metrics import NORMS
+from ..planner import plan, PlanRequest
+from ..rotations.quaternions import quaternion_from_matrix
+from ..rotations.sequences import SEQUENCES
+from ..rotations.validation import integer
+from ..trajectory.timing import ACCEL_FRACTION, PROFILES
+
+PROG = 'so3-interp'
+DEGREES_HELP = ('Euler angles given and all angles printed are in degrees (default: radians);'
+                " distances d and totals D stay in the norm's units")
+PATH_DEGREES_HELP = (DEGREES_HELP + '; rates are then in deg/s and deg/s^2, the limits'
+                     ' --max-angular-velocity and --max-angular-acceleration too')
+TIMING_HELP = ('the motion along the path in time s(tau): linear (uniform, the default), cubic'
+               ' (at rest at both ends), quintic (minimum jerk), trapezoidal (accelerate,'
+               f' cruise, decelerate; {round(100 * ACCEL_FRACTION)} percent of the duration each'
+               ' way)')
+NORM_HELP = ("matrix norm of d(t_i) = ||R(t_i) - R_geo(t_i)||: 1 (max column sum, the thesis's"
+             ' choice), 2, inf, fro, or angle (geodesic angle, radians); default 1')
+
+
+class Progress:
+    """Pairs done, shown on stderr if it is a terminal, once a study has run DELAY seconds."""
+
+    DELAY = 1.0
+
+    def __init__(self, total: int, stream: Optional[TextIO] = None,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        self.total = total
+        self.stream = sys.stderr if stream is None else stream
+        self.clock = clock
+        self.started = clock()
+        self.width = 0
+
+    def __call__(self, done: int) -> None:
+        """Show ``done`` of the pairs, overwriting the previous line."""
+        elapsed = self.clock() - self.started
+        if elapsed < self.DELAY or not self.stream.isatty():
+            return
+        text = f'{PROG} study: {done}/{self.total} pairs, {elapsed:.0f} s'
+        self.stream.write('\r' + text.ljust(self.width))
+        self.stream.flush()
+        self.width = len(text)
+
+    def close(self) -> None:
+        """Erase the line, if one was shown."""
+        if self.width:
+            self.stream.write('\r' + ' ' * self.width + '\r')
+            self.stream.flush()
+
+
+def _warn(message: str) -> None:
+    sys.stderr.write(f'{PROG}: warning: {message}\n')
+
+
+def _samples(args: argparse.Namespace) -> int:
+    return integer(args.samples, '--samples', 2, MAX_SAMPLES)
+
+
+def _limit(args: argparse.Namespace, flag: str) -> float:
+    """Return a rate limit in radians: finite, >= 0 (0: none), in degrees with --degrees."""
+    value = getattr(args, flag[2:].replace('-', '_'))
+    if not math.isfinite(value) or value < 0:
+        raise ValueError(f'{flag} must be a finite number >= 0 (0: no limit), got {value:g}')
+    return math.radians(value) if args.degrees else value
+
+
+def _prepare_plot(args: argparse.Namespace) -> None:
+    """Fail before any work if --plot cannot be done."""
+    if args.plot is not None:
+        plots.require_matplotlib()
+        check_output(args.plot, '--plot')
+
+
+def _ends(args: argparse.Namespace, sequence: Optional[str], why: str):
+    """Return the two boundary matrices and their input kinds; warnings go to stderr."""
+    matrices, kinds = [], []
+    for end in ('start', 'goal'):
+        matrix, kind, warnings = boundary(args, end, sequence, why)
+        for warning in warnings:
+            _warn(warning)
+        matrices.append(matrix)
+        kinds.append(kind)
+    return matrices, kinds
+
+
+def run_compare(args: argparse.Namespace) -> str:
+    """Compare all 32 candidates of --sequence; return the text to print."""
+    samples = _samples(args)
+    _prepare_plot(args)
+    (start, goal), kinds = _ends(args, args.sequence, 'name their sequence with --sequence')
+    tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
+    comparison = compare(start, goal, args.sequence, samples, args.norm,
+                         lock_tolerance=tolerance)
+    alternatives = {name: compare(start, goal, name, samples, args.norm).best.total
+                    for name in ('rotation_vector', 'quaternion')}
+    document = formats.comparison_document(comparison, kinds, alternatives, args.degrees)
+    if args.plot is not None:
+        figure = plots.comparison_figure(comparison)
+        write_atomic(args.plot, '--plot', lambda stream: plots.write_png(figure, stream))
+    return formats.to_json(document) if args.json else formats.comparison_text(document)
+
+
+def run_path(args: argparse.Namespace) -> str:
+    """Sample one candidate path; return it as CSV or JSON."""
+    samples = _samples(args)
+    sequence = euler_sequence(args)
+    if args.parameterization not in SEQUENCES:
+        for flag in ('transition', 'combination'):
+            if getattr(args, flag) != 'best':
+                raise ValueError(f'--{flag} {getattr(args, flag)} applies to the Euler'
+                                 f' sequences only, not --parameterization'
+                                 f' {args.parameterization}')
+    limits = [_limit(args, flag) for flag in ('--max-angular-velocity',
+                                              '--max-angular-acceleration')]
+    if args.timing == 'linear' and limits[1] > 0:
+        raise ValueError(f'--max-angular-acceleration {args.max_angular_acceleration:g} needs'
+                         ' --timing cubic, quintic or trapezoidal: linear steps its velocity'
+                         ' at both ends')
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        raise ValueError(f'--duration must be a finite number of seconds > 0, got'
+                         f' {args.duration:g}')
+    _prepare_plot(args)
+    why = (f'say in which sequence with --sequence (one of {", ".join(SEQUENCES)});'
+           f' --parameterization {args.parameterization} has none of its own')
+    (start, goal), _ = _ends(args, sequence, why)
+    tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
+    result = plan(PlanRequest(
+        start=quaternion_from_matrix(start), goal=quaternion_from_matrix(goal),
+        parameterization=args.parameterization, combination=args.combination,
+        transition=args.transition, samples=samples, norm=args.norm, timing=args.timing,
+        duration=args.duration, max_angular_velocity=limits[0],
+        max_angular_acceleration=limits[1], lock_tolerance=tolerance))
+    if not result.ok:
+        raise ValueError(result.message)
+    candidate = result.comparison.select(args.transition, args.combination)
+    if args.plot is not None:
+        figure = plots.path_figure(result, candidate, args.degrees)
+        write_atomic(args.plot, '--plot', lambda stream: plots.write_png(figure, stream))
+    if args.format == 'json':
+        return formats.to_json(formats.path_document(result, candidate, args.degrees))
+    return formats.path_csv(result, args.degrees)
+
+
+def run_study(args: argparse.Namespace) -> str:
+    """Run the random-pair study; return its table or JSON."""
+    pairs = integer(args.pairs, '--pairs', 1, study.MAX_PAIRS)
+    seed = integer(args.seed, '--seed', 0, study.MAX_SEED)
+    samples = _samples(args)
+    _prepare_plot(args)
+    progress = None if args.json else Progress(pairs)
+    try:
+        result = study.run(pairs, seed, samples, args.norm, progress)
+    finally:
+        if progress is not None:
+            progress.close()
+    if args.plot is not None:
+        figure = plots.study_figure(result)
+        write_atomic(args.plot, '--plot', lambda stream: plots.write_png(figure, stream))
+    document = formats.study_document(result)
+    return formats.to_json(document) if args.json else formats.study_text(document)
+
+
+def _common(parser: argparse.ArgumentParser, plot: bool) -> None:
+    parser.add_argument('--samples', type=int, default=100, metavar='N',
+                        help=f'number N of samples t_i = i / (N - 1), 2 to {MAX_SAMPLES};'
+                        ' default 100')
+    parser.add_argument('--norm', choices=NORMS, default='1', help=NORM_HELP)
+    if plot:
+        parser.add_argument('--plot', metavar='FILE.png',
+                            help='also draw a PNG (needs matplotlib: pip install'
+                            " 'so3_interp[plot]')")
+    parser.add_argument('-o', '--output', metavar='FILE',
+                        help='write to FILE instead of stdout (whole or not at all)')
+
+
+def _lock_tolerance(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument('--lock-tolerance', type=float, default=LOCK_TOLERANCE, metavar='RAD',
+                        help='an Euler boundary this close to gimbal lock (radians, also with'
+                        ' --degrees) is handled as locked, moved onto the lock by at most'
+                        f' that much; 0 to {MAX_LOCK_TOLERANCE:g}, default {LOCK_TOLERANCE:g}')
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the parser of all commands; each sets ``run`` to its function."""
+    parser = Parser(prog=PROG, allow_abbrev=False, description=__doc__.strip().split('\n')[0])
+    commands = parser.add_subparsers(dest='command', required=True, metavar='COMMAND')
+
+    sub = commands.add_parser(
+        'compare', allow_abbrev=False, help='the 4 x 8 table of thesis Table 5.1',
+        description='Measure all 32 candidate straight lines of an Euler sequence against the'
+        ' geodesic between two orientations, as thesis Table 5.1, and mark the best.')
+    sub.add_argument('--sequence', required=True, choices=SEQUENCES,
+                     help='the Euler sequence compared, and that of Euler-angle boundaries')
+    add_boundaries(sub, 'of --sequence')
+    sub.add_argument('--degrees', action='store_true', help=DEGREES_HELP)
+    sub.add_argument('--json', action='store_true', help='print one JSON object')
+    _lock_tolerance(sub)
+    _common(sub, plot=True)
+    sub.set_defaults(run=run_compare)
+
+    sub = commands.add_parser(
+        'path', allow_abbrev=False, help='the samples of one candidate path',
+        description='Sample one path: t, quaternion x y z w, the angles (Euler sequences),'
+        ' d(t_i), then the time tau, the angular velocity omega (fixed frame) and |alpha|,'
+        ' one row per sample.  With a --timing other than linear the samples are uniform in'
+        ' time (tau_i = i T / (N - 1)) and d(t_i) stays on the grid t_i = i / (N - 1).')
+    sub.add_argument('--parameterization', required=True, choices=PARAMETERIZATIONS,
+                     help='an Euler sequence, geodesic, rotation_vector or quaternion')
+    sub.add_argument('--combination', choices=COMBINATIONS + ('best',), default='best',
+                     help='short/long way of each angle (Euler only); default best')
+    sub.add_argument('--transition', choices=TRANSITIONS + ('best',), default='best',
+                     help='solution sets at start and goal (Euler only); default best')
+    sub.add_argument('--sequence', choices=SEQUENCES,
+                     help='the sequence of Euler-angle boundaries when --parameterization is'
+                     ' not one (for a sequence, the same one)')
+    add_boundaries(sub, 'of the sequence (--parameterization, or --sequence)')
+    sub.add_argument('--degrees', action='store_true', help=PATH_DEGREES_HELP)
+    sub.add_argument('--format', choices=('csv', 'json'), default='csv',
+                     help='csv (a header row, then one row per sample) or json; default csv')
+    _lock_tolerance(sub)
+    sub.add_argument('--timing', choices=PROFILES, default='linear', help=TIMING_HELP)
+    sub.add_argument('--duration', type=float, default=1.0, metavar='T',
+                     help='seconds from the first to the last sample; with a limit, the'
+                     ' least (the path takes longer where a limit needs it); default 1')
+    sub.add_argument('--max-angular-velocity', type=float, default=0.0, metavar='W',
+                     help='largest |omega| of the timed path, rad/s (deg/s with --degrees);'
+                     ' default 0: no limit')
+    sub.add_argument('--max-angular-acceleration', type=float, default=0.0, metavar='A',
+                     help='largest |alpha| of the timed path, rad/s^2 (deg/s^2 with'
+                     ' --degrees); not with --timing linear; default 0: no limit')
+    _common(sub, plot=True)
+    sub.set_defaults(run=run_path)
+
+    sub = commands.add_parser(
+        'study', allow_abbrev=False, help='the best D over Haar-uniform random pairs',
+        description='For Haar-uniform random boundary pairs, the distribution of the best'
+        " candidate's D for every parameterization, and how often 1A1B SSS is not the best."
+        ' The same seed gives the same output.')
+    sub.add_argument('--pairs', type=int, default=1000,
+                     help=f'number of random pairs, 1 to {study.MAX_PAIRS}; default 1000')
+    sub.add_argument('--seed', type=int, default=0,
+                     help='seed of numpy.random.default_rng; default 0')
+    sub.add_argument('--json', action='store_true',
+                     help='print one JSON object (and no progress on stderr)')
+    _common(sub, plot=True)
+    sub.set_defaults(run=run_study)
+    return parser
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    """Run the command line; return the exit code (2 for bad arguments)."""
+    try:
+        args = build_parser().parse_args(argv)
+        check_output(args.output, '--output')
+        text = args.run(args)
+        if args.output is not None:
+            write_atomic(args.output, '--output', lambda stream: stream.write(text.encode()))
+        else:
+            sys.stdout.write(text)
+            sys.stdout.flush()
+    except ValueError as error:
+        sys.stderr.write(f'{PROG}: error: {" ".join(str(error).split())}\n')
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write(f'{PROG}: interrupted\n')
+        return 130
+    except BrokenPipeError:
+        # The reader left (say, `| head`): stop without Python's complaint at exit.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    return 0

@@ -1,0 +1,129 @@
+"""
+Figures of a comparison, of a timed path and of a study, with matplotlib (an optional extra).
+
+Figures are built with the object API on the Agg canvas: no pyplot state, no display.
+"""
+
+from typing import BinaryIO
+
+import numpy as np
+
+from ..comparison.candidates import Candidate, Comparison, tied_best
+from ..paths.geodesic import geodesic_path
+from ..paths.lines import COMBINATIONS, TRANSITIONS
+from ..paths.metrics import distance
+from ..planner import Plan
+from ..study import Study, STUDY_PARAMETERIZATIONS
+from ..trajectory.rates import candidate_path
+from ..trajectory.timing import profile
+
+INSTALL_HINT = ('--plot needs matplotlib, which is not installed; install it with'
+                " pip install 'so3_interp[plot]' (or pip install matplotlib)")
+
+
+def require_matplotlib() -> None:
+    """Raise a ValueError saying how to install matplotlib if it cannot be imported."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        raise ValueError(INSTALL_HINT) from None
+
+
+def _figure(width: float, height: float):
+    """Return a new Figure on the Agg canvas."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    figure = Figure(figsize=(width, height), layout='constrained')
+    FigureCanvasAgg(figure)
+    return figure
+
+
+def comparison_figure(comparison: Comparison):
+    """Plot d(t) of all 32 candidates, the best highlighted, and a bar chart of the totals."""
+    from matplotlib.patches import Patch
+    figure = _figure(13.0, 5.0)
+    curves, bars = figure.subplots(1, 2, gridspec_kw={'width_ratios': (1.0, 1.6)})
+    best = comparison.best
+    for candidate in comparison.candidates:
+        if candidate is not best:
+            curves.plot(comparison.t, candidate.distances, color='0.7', linewidth=0.8)
+    curves.plot(comparison.t, best.distances, color='tab:red', linewidth=2.2,
+                label=f'best: {best.label}, D = {best.total:.4f}')
+    curves.set(xlabel='t', ylabel=f'd(t), norm {comparison.norm}',
+               title=f'{comparison.parameterization}: d(t) of the 32 candidates')
+    curves.legend(loc='upper left')
+    totals = comparison.table.ravel()
+    colours = ['tab:blue', 'tab:orange', 'tab:green', 'tab:purple']
+    ties = tied_best(totals)
+    x = np.arange(totals.size)
+    bars.bar(x, totals, color=[colours[i // 8] for i in x],
+             edgecolor=['tab:red' if tie else 'none' for tie in ties], linewidth=2.0)
+    bars.set_xticks(x, [COMBINATIONS[i % 8] for i in x], rotation=90, fontsize=8)
+    bars.set(ylabel=f'D = sum of d(t_i), norm {comparison.norm}',
+             title=f'Totals D, N = {comparison.samples} (red outline: best)')
+    bars.set_ylim(0.0, 1.2 * max(float(np.max(totals)), 1e-12))  # room for the legend
+    bars.legend(handles=[Patch(color=colour, label=transition)
+                         for colour, transition in zip(colours, TRANSITIONS)],
+                title='transition', ncol=4, loc='upper left')
+    return figure
+
+
+def path_figure(result: Plan, candidate: Candidate, degrees: bool = False):
+    """
+    Plot the angles (or quaternion), d and |omega| of a plan's candidate over its time tau.
+
+    d is taken at the plan's own samples s(tau_i), and the geodesic's |omega| under the same
+    timing and duration is drawn for reference: a long-way Euler line turns faster.
+    """
+    comparison = result.comparison
+    scale, unit = (180.0 / np.pi, 'deg') if degrees else (1.0, 'rad')
+    timing = dict(result.report)['timing']
+    figure = _figure(8.0, 9.0)
+    angles, distances, speeds = figure.subplots(3, 1, sharex=True)
+    if candidate.start is not None:
+        # The line itself, unwrapped, so the long way round shows as a long way.
+        line = candidate.start + result.s[:, None] * candidate.step
+        for k, name in enumerate(('alpha', 'beta', 'phi')):
+            angles.plot(result.tau, scale * line[:, k], label=name)
+        angles.set(ylabel=f'Euler angles ({unit}, unwrapped)')
+    else:
+        for k, name in enumerate('xyzw'):
+            angles.plot(result.tau, result.quaternions[:, k], label=name)
+        angles.set(ylabel='quaternion')
+    angles.legend(loc='best')
+    label = f' {candidate.label}' if candidate.label else ''
+    angles.set_title(f'{comparison.parameterization}{label}, timing {timing},'
+                     f' T = {result.duration:.4g} s')
+    _, matrices = candidate_path(comparison, candidate, result.s)
+    reference = geodesic_path(comparison.start, comparison.rotation_vector, result.s)
+    distances.plot(result.tau, distance(matrices, reference, comparison.norm),
+                   color='tab:red')
+    distances.set(ylabel=f'd, norm {comparison.norm}')
+    speed = profile(timing, result.t)[1] / result.duration
+    peak = scale * result.peak_angular_velocity
+    speeds.plot(result.tau, scale * np.linalg.norm(result.angular_velocity, axis=-1),
+                color='tab:red', label=f'this path, peak {peak:.4g}')
+    speeds.plot(result.tau, scale * comparison.geodesic_angle * speed, color='0.4',
+                linestyle='--', label='the geodesic, same timing and T')
+    speeds.set(xlabel='tau (s)', ylabel=f'|omega| ({unit}/s)')
+    speeds.legend(loc='best')
+    return figure
+
+
+def study_figure(study: Study):
+    """Plot one box of the best candidate's D per parameterization."""
+    figure = _figure(11.0, 5.0)
+    axes = figure.subplots()
+    axes.boxplot([study.best[name] for name in STUDY_PARAMETERIZATIONS], whis=(5, 95),
+                 sym='.')
+    axes.set_xticks(np.arange(1, len(STUDY_PARAMETERIZATIONS) + 1), STUDY_PARAMETERIZATIONS,
+                    rotation=45)
+    axes.set(ylabel=f'D of the best candidate, norm {study.norm}',
+             title=f'{study.pairs} Haar-uniform pairs, seed {study.seed}, N = {study.samples}'
+             ' (whiskers: 5th and 95th percentile)')
+    return figure
+
+
+def write_png(figure, stream: BinaryIO) -> None:
+    """Write ``figure`` as PNG to a binary stream."""
+    figure.savefig(stream, format='png', dpi=100)

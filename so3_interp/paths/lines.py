@@ -1,0 +1,129 @@
+"""
+Straight lines in a parameterization (thesis 3.4.3) and the 32 Euler-angle candidates.
+
+Each of the three angles goes the short (S) or the long (L) way round between the boundary
+angles, 8 combinations, for each of the 4 transitions between the solution sets of the
+start (A) and the goal (B): 32 candidates.  A difference of exactly pi is equally short both
+ways: the short way is then taken as +pi (increasing angle) and the long way as -pi; equal
+angles have the short step 0 and the long step +2 pi (one full turn).
+"""
+
+import itertools
+
+import numpy as np
+
+from .geodesic import geodesic_entries
+from .metrics import entries_distance, entries_path_length
+from ..rotations.axis_angle import exp, log_rotation
+from ..rotations.euler import euler_to_entries, euler_to_matrix, normalize_angles, TWO_PI
+from ..rotations.quaternions import matrix_from_quaternion, quaternion_from_rotation
+
+COMBINATIONS = tuple(''.join(c) for c in itertools.product('SL', repeat=3))
+TRANSITIONS = ('1A1B', '1A2B', '2A1B', '2A2B')
+#: Which solution set (0 or 1) each transition starts from and ends at.
+TRANSITION_SETS = ((0, 0), (0, 1), (1, 0), (1, 1))
+#: True where a combination takes the long way, shape (8, 3), columns alpha, beta, phi.
+LONG_WAY = np.array([[way == 'L' for way in name] for name in COMBINATIONS])
+START_ROWS = np.array([s for s, _ in TRANSITION_SETS])
+GOAL_ROWS = np.array([g for _, g in TRANSITION_SETS])
+#: Samples per block when measuring lines: N / 32, so that a block's matrices and
+#: temporaries stay below the N distances per line the caller keeps, but at least 256, so
+#: numpy's cost per call is spread over enough samples, and at most 1024, which keeps a
+#: block of the 32 candidates' entries (2.4 MB) near the caches.
+BLOCK_SAMPLES = (32, 256, 1024)
+
+
+def short_and_long(start: np.ndarray, goal: np.ndarray):
+    """Return per angle the short increment, in (-pi, pi], and the long one (2 pi - |short|)."""
+    short = np.pi - np.mod(np.pi - (goal - start), TWO_PI)
+    return short, np.where(short > 0, short - TWO_PI, short + TWO_PI)
+
+
+def steps(start: np.ndarray, goal: np.ndarray) -> np.ndarray:
+    """Increments (..., 4, 8, 3) of the 32 candidates between boundaries (..., 4, 8, 3)."""
+    short, long = short_and_long(start, goal)
+    return np.where(LONG_WAY, long, short)
+
+
+def transition_boundaries(start_sets: np.ndarray, goal_sets: np.ndarray):
+    """Start and goal angles (..., 4, 8, 3) of all 32 candidates from the sets (..., 2, 3)."""
+    shape = np.broadcast_shapes(start_sets.shape[:-2], goal_sets.shape[:-2]) + (4, 8, 3)
+    start = np.broadcast_to(start_sets[..., START_ROWS, None, :], shape)
+    goal = np.broadcast_to(goal_sets[..., GOAL_ROWS, None, :], shape)
+    return start, goal
+
+
+def euler_line(start: np.ndarray, step: np.ndarray, t: np.ndarray, sequence: str,
+               extrinsic: bool = False):
+    """Angles (..., N, 3), normalized, and matrices (..., N, 3, 3) of start + t * step."""
+    angles = normalize_angles(start[..., None, :] + t[:, None] * step[..., None, :])
+    return angles, euler_to_matrix(angles, sequence, extrinsic)
+
+
+def shared_lines(start: np.ndarray, step: np.ndarray):
+    """
+    Reduce the 32 candidates' starts and steps (..., 4, 8, 3) to 8 lines per angle.
+
+    A candidate's angle depends only on its transition and on its own way (S or L): return
+    starts (3, ..., 4, 1) and steps (3, ..., 4, 2), angle first, and the shapes in which
+    angle m's lines broadcast to (..., 4, 2, 2, 2), the ways of alpha, beta, phi last (the
+    COMBINATIONS order), for :func:`measure_euler_lines`.
+    """
+    lead = start.shape[:-3]
+    step = step.reshape(lead + (4, 2, 2, 2, 3))
+    ways = (step[..., :, 0, 0, 0], step[..., 0, :, 0, 1], step[..., 0, 0, :, 2])
+    shapes = [lead + (4,) + tuple(2 if k == m else 1 for k in range(3)) for m in range(3)]
+    return np.moveaxis(start[..., 0, :], -1, 0)[..., None], np.stack(ways), shapes
+
+
+def measure_euler_lines(start: np.ndarray, step: np.ndarray, t: np.ndarray, sequence: str,
+                        extrinsic: bool, geodesic, norm: str, lengths: bool = False,
+                        shapes=None):
+    """
+    Return distances (..., N) of Euler lines from the geodesic and, if asked, their lengths.
+
+    ``start`` and ``step`` (3, ...) hold the lines' angles first; angle m's lines take
+    ``shapes[m]`` if given, and the lines' shape P + Q is what these broadcast to.
+    ``geodesic`` is the start matrices (P, 3, 3) and rotation vectors (P, 3) of the
+    geodesics.  The distances equal those of :func:`euler_line` and
+    :func:`so3_interp.paths.metrics.distance`, the lengths
+    :func:`so3_interp.paths.metrics.path_length` to rounding; samples go in blocks, so memory
+    grows with the outputs only.
+    """
+    compact = np.broadcast_shapes(start.shape, step.shape)[1:]
+    shapes = shapes or [compact] * 3
+    shape = np.broadcast_shapes(*shapes)
+    origin, rotation_vector = geodesic
+    spare = (1,) * (len(shape) - rotation_vector.ndim + 1)
+    samples = t.size
+    d = np.empty(shape + (samples,))
+    length = np.zeros(shape) if lengths else None
+    per, least, most = BLOCK_SAMPLES
+    size = min(max(samples // per, least), most)
+    for first in range(0, samples, size):
+        stop = min(first + size, samples)
+        # Lengths need the angle from the previous block's last sample: overlap by one.
+        low = first - 1 if lengths and first else first
+        lines = normalize_angles(start[..., None] + t[low:stop] * step[..., None])
+        angles = [line.reshape(s + (stop - low,)) for line, s in zip(lines, shapes)]
+        entries = euler_to_entries(angles, sequence, extrinsic)
+        reference = geodesic_entries(origin, rotation_vector, t[first:stop])
+        reference = reference.reshape(reference.shape[:-1] + spare + reference.shape[-1:])
+        d[..., first:stop] = entries_distance(entries[..., first - low:], reference, norm)
+        if lengths:
+            length += entries_path_length(entries)
+    return d, length
+
+
+def rotation_vector_line(start: np.ndarray, goal: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Matrices (..., N, 3, 3) along the straight line log R_a -> log R_b."""
+    ra, rb = log_rotation(start), log_rotation(goal)
+    return exp(ra[..., None, :] + t[:, None] * (rb - ra)[..., None, :])
+
+
+def quaternion_line(start: np.ndarray, goal: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Matrices (..., N, 3, 3) of normalized linear interpolation in the shortest hemisphere."""
+    qa, qb = quaternion_from_rotation(start), quaternion_from_rotation(goal)
+    qb = np.where(np.sum(qa * qb, axis=-1, keepdims=True) < 0, -qb, qb)
+    q = qa[..., None, :] + t[:, None] * (qb - qa)[..., None, :]
+    return matrix_from_quaternion(q)

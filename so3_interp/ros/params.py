@@ -1,0 +1,153 @@
+"""
+The parameters of the so3_interp node as plain data, and the rules that check a new value.
+
+ROS-free: ``node.py`` turns each :class:`ParameterSpec` into a declaration with a
+``ParameterDescriptor`` and calls :func:`validate` from its set-parameters callback, so the
+rules are tested without rclpy.
+"""
+
+from dataclasses import dataclass
+import math
+from typing import Any, Optional, Tuple, Union
+
+from ..comparison.candidates import MAX_SAMPLES, PARAMETERIZATIONS
+from ..comparison.near_lock import LOCK_TOLERANCE, MAX_LOCK_TOLERANCE
+from ..paths.lines import COMBINATIONS, TRANSITIONS
+from ..paths.metrics import NORMS
+from ..trajectory.timing import MAX_DURATION, PROFILES
+
+#: How the node publishes ``~/orientation``: one message every duration / (N - 1), all at
+#: once, or not at all.
+STREAMS = ('realtime', 'burst', 'off')
+#: The largest rate limit accepted (rad/s, rad/s^2), a guard against a mistyped unit.
+MAX_RATE = 1e6
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One parameter: its name, default (which fixes its type) and what values it accepts."""
+
+    name: str
+    default: Union[str, int, float]
+    description: str
+    choices: Tuple[str, ...] = ()  # the allowed strings; empty: see constraints
+    low: Optional[float] = None  # numeric range [low, high], or (low, high] if low_open
+    high: Optional[float] = None
+    low_open: bool = False
+    constraints: str = ''  # in words, for ParameterDescriptor.additional_constraints
+    dynamic_typing: bool = False  # YAML may type a documented value otherwise: see canonical
+
+
+def _one_of(choices: Tuple[str, ...]) -> str:
+    return 'one of: ' + ', '.join(choices)
+
+
+PARAMETERS = (
+    ParameterSpec(
+        'parameterization', 'geodesic',
+        'The path in which the orientation is interpolated: a straight line in one of the 12'
+        ' Euler/RPY sequences, the geodesic, a line of rotation vectors or of quaternions.',
+        choices=PARAMETERIZATIONS),
+    ParameterSpec(
+        'combination', 'best',
+        'Euler sequences: short (S) or long (L) way for each of the three angles, or the'
+        ' candidate closest to the geodesic.',
+        choices=COMBINATIONS + ('best',)),
+    ParameterSpec(
+        'transition', 'best',
+        'Euler sequences: solution sets of the start (1A/2A) and goal (1B/2B), or the'
+        ' candidate closest to the geodesic.',
+        choices=TRANSITIONS + ('best',)),
+    ParameterSpec(
+        'samples', 100, 'Number of samples N of the path, both boundaries included.',
+        low=2, high=MAX_SAMPLES, constraints=f'an integer in [2, {MAX_SAMPLES}]'),
+    ParameterSpec(
+        'duration', 1.0, 'Seconds from the first to the last sample (stamps and stream);'
+        ' with a rate limit, the least: the plan lasts longer where the limit needs it.',
+        low=0.0, high=MAX_DURATION, low_open=True,
+        constraints=f'seconds in (0, {MAX_DURATION:g}]'),
+    ParameterSpec(
+        'norm', '1', 'Matrix norm of the distance d(t) = ||R(t) - G(t)|| to the geodesic;'
+        ' angle: the geodesic angle between them.',
+        choices=NORMS, dynamic_typing=True),
+    ParameterSpec(
+        'stream', 'realtime',
+        'The ~/orientation and ~/angular_velocity stream: one message every duration/(N-1),'
+        ' all at once, or none.',
+        choices=STREAMS, dynamic_typing=True),
+    ParameterSpec(
+        'frame_id', 'map', 'Frame of the answer when the request header has none.',
+        constraints='a tf2 frame id: not empty, no whitespace, no leading /'),
+    ParameterSpec(
+        'timing', 'linear', 'The motion along the path in time: linear (uniform speed), cubic'
+        ' (at rest at both ends), quintic (minimum jerk), trapezoidal (accelerate, cruise,'
+        ' decelerate, a third of the duration each).',
+        choices=PROFILES),
+    ParameterSpec(
+        'max_angular_velocity', 0.0, 'Largest |angular velocity| (rad/s) of the timed path;'
+        ' 0: no limit.', low=0.0, high=MAX_RATE,
+        constraints=f'rad/s in [0, {MAX_RATE:g}], 0: no limit'),
+    ParameterSpec(
+        'max_angular_acceleration', 0.0, 'Largest |angular acceleration| (rad/s^2) of the'
+        ' timed path; 0: no limit. Needs a timing other than linear.', low=0.0, high=MAX_RATE,
+        constraints=f'rad/s^2 in [0, {MAX_RATE:g}], 0: no limit'),
+    ParameterSpec(
+        'joint_name', 'orientation', 'Name of the one joint of ~/trajectory.',
+        constraints='not empty, no whitespace'),
+    ParameterSpec(
+        'lock_tolerance', LOCK_TOLERANCE, 'Euler sequences: a boundary this close (rad) to'
+        ' gimbal lock is handled as locked, moved onto the lock by at most this much.',
+        low=0.0, high=MAX_LOCK_TOLERANCE,
+        constraints=f'radians in [0, {MAX_LOCK_TOLERANCE:g}]'),
+)
+
+_SPECS = {spec.name: spec for spec in PARAMETERS}
+
+
+def constraints(spec: ParameterSpec) -> str:
+    """Describe the accepted values in words, for the parameter descriptor."""
+    return _one_of(spec.choices) if spec.choices else spec.constraints
+
+
+def canonical(name: str, value: Any) -> Any:
+    """
+    Return the documented string for a value that YAML typed as a bool or a number.
+
+    Unquoted, ``stream: off`` is false, ``norm: 2`` an integer and ``norm: inf`` a double
+    (to ROS's params-file and ``-p`` parser); ``ros2 param set`` reads YAML too.  Any other
+    value is returned as it is.
+    """
+    if name == 'stream' and value is False:
+        return 'off'
+    if name == 'norm' and type(value) in (int, float) and value in (1, 2, math.inf):
+        return {1: '1', 2: '2', math.inf: 'inf'}[value]
+    return value
+
+
+def validate(name: str, value: Any) -> Optional[str]:
+    """
+    Return why ``value`` is not acceptable for parameter ``name``, or None if it is.
+
+    Values are taken as :func:`canonical` makes them.  Names that are not in
+    :data:`PARAMETERS` (``use_sim_time``, ...) are not ours: None.
+    """
+    spec = _SPECS.get(name)
+    if spec is None:
+        return None
+    value = canonical(name, value)
+    if spec.choices:
+        if value not in spec.choices:
+            return f'{name} must be {_one_of(spec.choices)}; got {value!r}'
+        return None
+    expected = type(spec.default)
+    if type(value) is not expected:
+        return f'{name} must be of type {expected.__name__}, got {value!r}'
+    if spec.low is not None:
+        above = value > spec.low if spec.low_open else value >= spec.low
+        if not (math.isfinite(value) and above and value <= spec.high):
+            return f'{name} must be {spec.constraints}; got {value!r}'
+    if name in ('frame_id', 'joint_name') and (
+            not value or any(c.isspace() for c in value)
+            or (name == 'frame_id' and value.startswith('/'))):
+        return f'{name} must be {spec.constraints}; got {value!r}'
+    return None

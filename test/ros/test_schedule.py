@@ -1,0 +1,74 @@
+"""Frames, stamps and the realtime stream schedule of the node, without ROS."""
+
+import numpy as np
+import pytest
+
+from so3_interp.ros.schedule import (MIN_TICK, NS_PER_S, refusal, resolve_frame, Schedule, stamps,
+                                     start_time)
+
+
+@pytest.mark.parametrize('start, goal, frame', [
+    ('', '', 'map'), ('odom', '', 'odom'), ('', 'odom', 'odom'), ('odom', 'odom', 'odom'),
+])
+def test_frame_is_the_request_frame_else_the_default(start, goal, frame):
+    assert resolve_frame(start, goal, 'map') == (frame, None)
+
+
+def test_different_start_and_goal_frames_are_refused():
+    frame, reason = resolve_frame('odom', 'map', 'base')
+    assert frame == '' and "'odom'" in reason and "'map'" in reason
+
+
+def test_refusal_is_an_error_plan_without_samples():
+    result = refusal('no')
+    assert not result.ok and result.level == 'ERROR' and result.message == 'no'
+    assert result.report == (('error', 'no'),)
+    assert result.quaternions.shape == (0, 4) and result.distances.shape == (0,)
+
+
+def test_start_time_is_the_request_stamp_unless_zero():
+    assert start_time(0, 0, 123) == 123
+    assert start_time(5, 7, 123) == 5 * NS_PER_S + 7
+    assert start_time(0, 1, 123) == 1
+
+
+def test_stamps_are_t0_plus_t_times_duration():
+    t0 = 1_700_000_000 * NS_PER_S + 999_999_999
+    secs, nanosecs = stamps(t0, np.linspace(0.0, 1.0, 5), 2.0)
+    assert all(isinstance(x, int) for x in secs + nanosecs)
+    total = [s * NS_PER_S + n for s, n in zip(secs, nanosecs)]
+    assert total == [t0 + k * NS_PER_S // 2 for k in range(5)]
+    assert all(0 <= n < NS_PER_S for n in nanosecs)
+    assert secs[0] == 1_700_000_000 and nanosecs[0] == 999_999_999
+
+
+def test_stamps_of_a_long_stream_stay_exact():
+    secs, nanosecs = stamps(0, np.linspace(0.0, 1.0, 100_000), 86400.0)
+    assert (secs[-1], nanosecs[-1]) == (86400, 0)
+
+
+def test_schedule_hands_out_each_sample_once_on_time():
+    schedule = Schedule(np.linspace(0.0, 1.0, 11), 1.0)
+    assert list(schedule.due(0.0)) == [0]
+    assert schedule.until_next(0.0) == pytest.approx(0.1)
+    assert list(schedule.due(0.05)) == []
+    assert schedule.until_next(0.05) == pytest.approx(0.05)
+    assert list(schedule.due(0.1)) == [1]
+    assert list(schedule.due(0.35)) == [2, 3]
+    assert schedule.until_next(0.35) == pytest.approx(0.05)
+    assert schedule.until_next(0.5) == MIN_TICK  # late: wake up soon, not at once
+    assert not schedule.done
+    assert list(schedule.due(0.2)) == []  # time going back hands out nothing twice
+    assert list(schedule.due(5.0)) == list(range(4, 11))
+    assert schedule.done
+    assert list(schedule.due(6.0)) == []
+
+
+def test_schedule_waits_are_never_shorter_than_min_tick():
+    schedule = Schedule(np.linspace(0.0, 1.0, 100_000), 1.0)
+    assert list(schedule.due(0.0)) == [0]
+    assert schedule.until_next(0.0) == MIN_TICK  # the next sample is 1e-5 s away
+    assert len(schedule.due(0.5)) == 49_999  # one wake-up catches up with every due sample
+    slow = Schedule(np.linspace(0.0, 1.0, 2), 3.0)
+    assert list(slow.due(0.0)) == [0] and slow.until_next(0.0) == 3.0
+    assert list(slow.due(3.0)) == [1] and slow.done and slow.until_next(3.0) == MIN_TICK
