@@ -13,14 +13,14 @@ nothing; the brute force takes seconds per pair, and it needs the test extras (s
 """
 
 import argparse
-from pathlib import Path
 import sys
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))  # the checkout's package, installed or not
+# First: common puts this checkout on sys.path.
+from common import ROOT
+
 sys.path.insert(0, str(ROOT / 'test' / 'comparison'))  # the brute force and its helpers
 
-import numpy as np  # noqa: E402
+import numpy as np  # noqa: E402, I100
 import test_lock_search as oracle  # noqa: E402
 
 SEQUENCES = oracle.SEQUENCES

@@ -14,21 +14,18 @@ what the locked plan costs besides it.  It prints figures and asserts nothing:
 
 import argparse
 import functools
-from pathlib import Path
 import sys
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))  # the checkout's package, installed or not
-sys.path.insert(0, str(ROOT / 'bench'))  # item 5's pairs and timing
+# First: common puts this checkout on sys.path.
+from common import locked_requests, median_times, table
 
-import numpy as np  # noqa: E402
-from run import locked_requests, median_times, table  # noqa: E402
-
-from so3_interp import lock_search, plan  # noqa: E402, I100
-from so3_interp.paths.geodesic import relative_rotation_vector, sample_times  # noqa: E402
-from so3_interp.rotations.euler import GimbalLock, solve_euler  # noqa: E402
-from so3_interp.rotations.quaternions import matrix_from_quaternion  # noqa: E402
-from so3_interp.rotations.sequences import SEQUENCES  # noqa: E402
+import numpy as np  # noqa: I100
+from so3_interp import plan
+from so3_interp.comparison import lock_search
+from so3_interp.paths.geodesic import relative_rotation_vector, sample_times
+from so3_interp.rotations.euler import GimbalLock, solve_euler
+from so3_interp.rotations.quaternions import matrix_from_quaternion
+from so3_interp.rotations.sequences import SEQUENCES
 
 NORM = '1'
 

@@ -38,6 +38,8 @@ from typing import Dict, List
 from ros_bench import (Client, quaternion_request, random_quaternions, rss_kb, start_node,
                        stop)
 
+from common import percentile  # noqa: I100
+
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: I100
 from geometry_msgs.msg import PoseArray, QuaternionStamped
 from nav_msgs.srv import GetPlan
@@ -139,10 +141,6 @@ def hammer(namespace: str, seconds: float, locked: bool) -> int:
         rclpy.try_shutdown()
     print(f'hammer: {calls} calls in {seconds:.1f} s', flush=True)
     return 0
-
-
-def percentile(values: List[float], q: float) -> float:
-    return float(np.percentile(values, q))
 
 
 def round_trips(mode: str, calls: int, warmup: int, inside: bool) -> Dict[str, List[float]]:

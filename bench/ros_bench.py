@@ -2,7 +2,8 @@
 What the node benchmarks share: DDS on loopback, the node in its own process, a client.
 
 Importing this module sets the environment (before rclpy loads; children inherit it) and puts
-the repository first on sys.path, so the node and the planner are this tree's.
+the repository first on sys.path (through ``common``), so the node and the planner are this
+tree's.
 """
 
 import os
@@ -12,10 +13,8 @@ import sys
 import time
 from typing import Callable, Optional, Sequence
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from so3_interp.ros.environment import local_ros_environment  # noqa: E402
+from common import ROOT
+from so3_interp.ros.environment import local_ros_environment
 
 os.environ.update(local_ros_environment(ROOT, os.getpid(), os.environ))
 
