@@ -19,8 +19,8 @@ The node under load, out of process, against the rclpy floor; the realtime strea
 
 No assertions on times: it prints figures.  DDS stays on loopback (bench/ros_bench.py).
 
-    python3 bench/node_load.py [--calls 300] [--streams 3] [--signal-tries 20] [--profile]
-                               [--floor-publishes-inside]
+    python3 bench/node_load.py [--calls 300] [--warmup 30] [--streams 3] [--signal-tries 20]
+                               [--modes geodesic ...] [--floor-publishes-inside] [--profile]
 """
 
 import argparse

@@ -14,7 +14,8 @@ Soak the node, out of process, bounded: many mixed requests, then one big reques
    small request sent right after it waits.  A request not answered within ``--big-timeout``,
    or a node above ``--max-rss-gb``, ends that node; a fresh one serves the next.
 
-    python3 bench/node_soak.py [--requests 10000] [--big-samples 100000] [--big-timeout 300]
+    python3 bench/node_soak.py [--requests 10000] [--timeout 10] [--big-samples 100000]
+                               [--big XYZ ...] [--big-timeout 300] [--max-rss-gb 6] [--seed 0]
 """
 
 import argparse
