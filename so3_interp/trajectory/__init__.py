@@ -3,10 +3,15 @@ Trajectory: a compared path in time, with its angular velocity and acceleration.
 
 Built on :mod:`so3_interp.comparison`.  ``timing`` (the profiles s(tau) ``linear``, ``cubic``,
 ``quintic``, ``trapezoidal``, and the shortest duration under velocity and acceleration
-limits) and ``rates`` (the analytic omega and alpha of every kind of path, fixed frame).
+limits), ``rates`` (the analytic omega and alpha of every kind of path, fixed frame),
+``spline`` (the C2 cubic spline on SO(3) through K >= 2 waypoints, as scipy's) and
+``through`` (a piecewise path or the spline through waypoints in time).
 """
 
 from .rates import candidate_path, candidate_rates
+from .spline import RotationSpline
+from .through import Through, time_piecewise, time_spline
 from .timing import profile, PROFILES, time_path, Timed
 
-__all__ = ['candidate_path', 'candidate_rates', 'profile', 'PROFILES', 'time_path', 'Timed']
+__all__ = ['candidate_path', 'candidate_rates', 'profile', 'PROFILES', 'RotationSpline',
+           'Through', 'time_path', 'time_piecewise', 'time_spline', 'Timed']

@@ -1,0 +1,368 @@
+"""
+A C2 cubic spline on SO(3) through K >= 2 waypoints, with its angular velocity and acceleration.
+
+The construction is scipy's ``RotationSpline`` (scipy 1.17): on [t_k, t_k+1], with h_k its
+length and tau = t - t_k,
+
+    R(t) = R_k exp(p_k(tau)),  p_k a cubic with p_k(0) = 0, p_k(h_k) = d_k = log(R_k^T R_k+1),
+    p_k'(0) = w_k,  p_k'(h_k) = J_r(d_k)^-1 w_k+1,
+
+where w_k is the body-frame angular velocity at knot k and J_r(r) = I - b [r]x + c [r]x^2 the
+right Jacobian (b = (1 - cos theta) / theta^2, c = (theta - sin theta) / theta^3); its inverse
+is I + [r]x / 2 + k [r]x^2 with k = (1 - (theta / 2) cot(theta / 2)) / theta^2.  The body
+rate J_r(p) p' is then w_k at both ends of the pieces that meet at knot k, so omega is
+continuous by construction.  Equal body angular accelerations J_r(p) p'' + N(p, p') on both
+sides of the interior knots j = 1 ... K - 2 give the block-tridiagonal equations
+
+    2 J_r(d_j-1) w_j-1 / h_j-1 + 4 (1 / h_j-1 + 1 / h_j) w_j + 2 J_r(d_j)^-1 w_j+1 / h_j
+        = 6 d_j-1 / h_j-1^2 + 6 d_j / h_j^2 - N(d_j-1, J_r(d_j-1)^-1 w_j),
+
+nonlinear through N, the part of the acceleration quadratic in p'.  The end conditions are
+scipy's: w_0 = d_0 / h_0 and w_K-1 = d_K-2 / h_K-2, the first and the last knot move at the
+constant rate of the geodesic to their neighbour (neither the natural nor the not-a-knot
+end).  K = 2 is the geodesic itself at constant speed.
+
+Rates are in the fixed frame, as everywhere in the package: dR/dt = [omega]x R, omega =
+R_k J_l(p) p' and alpha = d omega / dt = R_k (J_l(p) p'' + d J_l(p) / dt p'), with the left
+Jacobian J_l(p) = I + b [p]x + c [p]x^2.  scipy's ``RotationSpline(t, 1)`` and ``(t, 2)`` are
+the body-frame R^T omega and R^T alpha.  Where this module differs from scipy, on purpose:
+
+- Newton's method on the knot rates, from w = 0 (its first step is the spline without N),
+  with N's exact Jacobian: N is a quadratic form in w_j alone, so the Jacobian adds to the
+  diagonal blocks only.  It stops when what is left, estimated from the last two steps as
+  if the convergence were only linear, is at most TOLERANCE times the largest knot rate:
+  4 to 7 steps for Haar-random waypoints at spacings drawn in [0.2, 2] s, K = 3 to 1000.
+  scipy iterates on N as a fixed point, at most 10 times to 1e-9, and such waypoints need
+  20 to 50 of its iterations: it stops early, and its alpha jumps across the knots by 1e-5
+  to 1e-2 of the largest alpha (bench/spline.py).  Spacings of 0.01 s or 1 s, drawn at
+  random, with large turns (hundreds of rad/s) take Newton 8 to 47 steps, and 4 of 60 draws
+  of K = 50 do not converge in MAX_ITERATIONS, a ValueError (0.001 s or 1 s: 6 of 60);
+  scipy's alpha comes out NaN on 50 (60) of the same 60.
+- Block cyclic reduction for each Newton step's linear system, where scipy calls
+  ``solve_banded`` (numpy has no banded solver): log2(K / DENSE_BLOCKS) levels of batched
+  3 x 3 eliminations, then LAPACK on the dense rest.  0.75 ms at K = 1000, against 23 ms
+  for a Python loop of the block Thomas algorithm.
+- d_k from the package's ``log`` (through the quaternion, accurate near a half turn), and
+  b, c, their derivatives and k as Taylor series below SERIES_ANGLE (0.1 rad).  scipy
+  switches at 1e-4 rad, where its closed forms of b' / theta and c' / theta are off by
+  factors of 3 and 160 (harmless there, as they multiply terms of order theta^2), and its
+  series for c' / theta reads 12604 for 1260.
+- Times outside [t_0, t_K-1] are refused with a ValueError; scipy extrapolates the end
+  pieces' cubics.
+
+Everything is float64 and vectorized over the samples and the knots; the Python loops are
+the Newton steps and the cyclic reduction's levels.
+"""
+
+import functools
+from typing import List, Tuple
+
+import numpy as np
+
+from .rates import SERIES_ANGLE
+from ..paths.geodesic import relative_rotation_vector
+from ..rotations.matrices import check_rotation
+from ..rotations.validation import as_float_array, describe
+
+#: Newton stops once what its steps leave is at most this times the largest knot rate.
+TOLERANCE = 1e-13
+#: More Newton steps than this is a ValueError (see the module docstring).
+MAX_ITERATIONS = 50
+#: Cyclic reduction stops at this many block rows and LAPACK solves what is left, dense:
+#: 32 rows cost about 85 us so, against about 360 us for the levels down to one row.
+DENSE_BLOCKS = 32
+#: The Levi-Civita symbol: (u x v)_i = EPSILON[i, j, k] u_j v_k.
+EPSILON = np.zeros((3, 3, 3))
+EPSILON[[0, 1, 2], [1, 2, 0], [2, 0, 1]] = 1.0
+EPSILON[[0, 1, 2], [2, 0, 1], [1, 2, 0]] = -1.0
+#: Entry (i, j) of a 3 x 3 matrix's adjugate is m[A] m[B] - m[C] m[D] over these flat
+#: indices: the cofactor of (j, i), from the rows j + 1, j + 2 and columns i + 1, i + 2
+#: (mod 3), whose cyclic order carries the sign.
+_COFACTORS = np.array([[3 * ((j + row) % 3) + (i + column) % 3
+                        for i in range(3) for j in range(3)]
+                       for row, column in ((1, 1), (2, 2), (1, 2), (2, 1))])
+#: The block rows of the knots' equations are [L | U | b | D], columns 0-2, 3-5, 6, 7-9.
+#: Where an eliminated row's products go in its neighbours: from the row on the left (L y,
+#: y = D^-1 [L, U, b]) into L, D and b; from the row on the right (U y) into D, U and b.
+_FROM_LEFT = np.array([0, 1, 2, 7, 8, 9, 6])
+_FROM_RIGHT = np.array([7, 8, 9, 3, 4, 5, 6])
+#: What a kept row keeps of itself, b and D (its L and U are refilled); a row's blocks.
+_KEEP = np.array([0.0] * 6 + [1.0] * 4)
+_BLOCKS = np.array([0, 1, 2, 3, 4, 5, 7, 8, 9])
+
+Samples = Tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
+class RotationSpline:
+    """
+    The C2 spline through rotations ``matrices`` (K, 3, 3) at knot ``times`` (K,) in s.
+
+    ``times`` must be finite and strictly increasing, K >= 2, and each matrix a rotation
+    (``check_rotation``); anything else is a ValueError naming the argument.  Attributes,
+    read-only copies: ``times`` (K,), ``matrices`` (K, 3, 3) and ``knot_angular_velocities``
+    (K, 3), omega at the knots in rad/s, fixed frame.  Calling it samples it (see
+    :meth:`__call__`): at the knots it gives the waypoints back, exactly but for the last,
+    R_K-2 exp(d_K-2), which meets it to rounding (to check_rotation's 1e-6 for matrices
+    that far from SO(3)).  Neighbours exactly a half turn apart are joined about the axis
+    the package's ``log`` picks.
+    """
+
+    def __init__(self, times, matrices) -> None:
+        """Check the waypoints and solve for the knot rates (see the module docstring)."""
+        times = _knot_times(times)
+        matrices = check_rotation(matrices, 'matrices')
+        if matrices.shape != (times.size, 3, 3):
+            raise ValueError(f'matrices must have shape ({times.size}, 3, 3), one rotation per'
+                             f' time, got shape {matrices.shape}')
+        # Component-first, segment or knot last, here and below: numpy loops along the
+        # segments, not over 3 x 3 blocks.
+        steps = np.diff(times)
+        deltas = np.ascontiguousarray(relative_rotation_vector(matrices[:-1], matrices[1:]).T)
+        rates, inverse = _knot_rates(steps, deltas)
+        # p_k'(h_k), then the cubics' coefficients of tau, tau^2 and tau^3 (Hermite form).
+        start, end = rates[:, :-1], np.einsum('ijn,jn->in', inverse, rates[:, 1:])
+        self._coefficients = np.stack([start, (3 * deltas - steps * (2 * start + end)) / steps**2,
+                                       (steps * (start + end) - 2 * deltas) / steps**3])
+        self._starts = np.ascontiguousarray(matrices[:-1].transpose(1, 2, 0))
+        # Copies, read-only: sampling relies on them, and the caller's arrays stay theirs.
+        self.times, self.matrices = np.array(times), np.array(matrices)
+        self.knot_angular_velocities = np.einsum('nij,jn->ni', matrices, rates)
+        for array in (self.times, self.matrices, self.knot_angular_velocities):
+            array.setflags(write=False)
+
+    def __call__(self, t) -> Samples:
+        """
+        Return R (..., 3, 3), omega (..., 3) in rad/s and alpha (..., 3) in rad/s^2 at t (...).
+
+        Fixed frame: dR/dt = [omega]x R, alpha = d omega / dt.  Every t must lie in
+        [times[0], times[-1]]: the spline is not extrapolated.  At an interior knot the
+        piece that starts there is used; the two pieces agree there, omega by construction
+        and alpha as far as the knot rates have converged.
+        """
+        t = as_float_array(t, 't')
+        flat = t.reshape(-1)
+        outside = (flat < self.times[0]) | (flat > self.times[-1])
+        if np.any(outside):
+            first, last = float(self.times[0]), float(self.times[-1])
+            raise ValueError(f't must lie in [{first!r}, {last!r}], the knot times, got t ='
+                             f' {float(flat[np.argmax(outside)])!r}')
+        piece = np.clip(np.searchsorted(self.times, flat, side='right') - 1, 0,
+                        self.times.size - 2)
+        tau = flat - self.times[piece]
+        linear, square, cubic = self._coefficients[..., piece]
+        p = ((cubic * tau + square) * tau + linear) * tau
+        dp = (3 * cubic * tau + 2 * square) * tau + linear
+        ddp = 6 * cubic * tau + 2 * square
+        angle2 = np.einsum('in,in->n', p, p)
+        b, c, db, dc = _coefficients(np.sqrt(angle2))
+        cross = _cross(p, dp)
+        double = _cross(p, cross)
+        inner = _cross(p, ddp)
+        # J_l(p) p'' plus d J_l(p) / dt p'; d theta / dt = (p . p') / theta, as in rates.py.
+        local_alpha = (ddp + b * inner + c * _cross(p, inner) + c * _cross(dp, cross)
+                       + np.einsum('in,in->n', p, dp) * (db * cross + dc * double))
+        # exp(p) = cos I + sinc [p]x + b p p^T, with cos = 1 - theta^2 b, sinc = 1 - theta^2 c.
+        x, y, z = p
+        cos, sinc = 1 - angle2 * b, 1 - angle2 * c
+        bxy, bxz, byz = b * x * y, b * x * z, b * y * z
+        step = np.stack([cos + b * x * x, bxy - sinc * z, bxz + sinc * y,
+                         bxy + sinc * z, cos + b * y * y, byz - sinc * x,
+                         bxz - sinc * y, byz + sinc * x, cos + b * z * z]).reshape(3, 3, -1)
+        # R_k times the piece's exp(p), J_l(p) p' and alpha, into sample-first outputs.
+        start = self._starts[..., piece]
+        matrices = np.einsum('iln,ljn->nij', start, step)
+        omega = np.einsum('iln,ln->ni', start, dp + b * cross + c * double)
+        alpha = np.einsum('iln,ln->ni', start, local_alpha)
+        return (matrices.reshape(t.shape + (3, 3)), omega.reshape(t.shape + (3,)),
+                alpha.reshape(t.shape + (3,)))
+
+
+def _knot_times(times) -> np.ndarray:
+    """Return ``times`` as float64 (K,) if K >= 2 and they are finite and strictly increasing."""
+    times = as_float_array(times, 'times')
+    if times.ndim != 1:
+        raise ValueError(f'times must have shape (K,), got shape {times.shape}')
+    if times.size < 2:
+        raise ValueError(f'times must hold K >= 2 knots, got {describe(times)}')
+    steps = np.diff(times)
+    if np.any(steps <= 0):
+        i = int(np.argmax(steps <= 0))
+        raise ValueError(f'times must be strictly increasing, got times[{i}] ='
+                         f' {float(times[i])!r} then times[{i + 1}] = {float(times[i + 1])!r}')
+    return times
+
+
+def _coefficients(theta: np.ndarray) -> List[np.ndarray]:
+    """
+    Return b, c, b' / theta and c' / theta at angles theta (n,) >= 0.
+
+    J_l = I + b [r]x + c [r]x^2 and J_r = I - b [r]x + c [r]x^2.  Closed forms from
+    SERIES_ANGLE up, through the half angle (1 - cos = 2 sin^2 of it); below, where they
+    cancel, the Taylor series of rates.py, only where needed: sampling calls this per sample.
+    """
+    t = np.maximum(theta, SERIES_ANGLE)
+    half_sin, half_cos = np.sin(0.5 * t), np.cos(0.5 * t)
+    versine, sin = 2 * half_sin * half_sin, 2 * half_sin * half_cos
+    excess = t - sin
+    t2 = t * t
+    t4 = t2 * t2
+    values = [versine / t2, excess / (t2 * t), (t * sin - 2 * versine) / t4,
+              (t * versine - 3 * excess) / (t4 * t)]
+    small = theta < SERIES_ANGLE
+    if np.any(small):
+        s = theta[small] ** 2
+        series = (1 / 2 - s * (1 / 24 - s * (1 / 720 - s * (1 / 40320 - s / 3628800))),
+                  1 / 6 - s * (1 / 120 - s * (1 / 5040 - s * (1 / 362880 - s / 39916800))),
+                  -1 / 12 + s * (1 / 180 - s * (1 / 6720 - s / 453600)),
+                  -1 / 60 + s * (1 / 1260 - s * (1 / 60480 - s / 4989600)))
+        for value, near in zip(values, series):
+            value[small] = near
+    return values
+
+
+def _inverse_coefficient(theta: np.ndarray) -> np.ndarray:
+    """Return k of J_r^-1 = I + [r]x / 2 + k [r]x^2 at angles theta (n,) in [0, pi]."""
+    t = np.maximum(theta, SERIES_ANGLE)
+    k = (1 - 0.5 * t / np.tan(0.5 * t)) / (t * t)
+    small = theta < SERIES_ANGLE
+    s = theta[small] ** 2
+    # 1 - (t / 2) cot(t / 2) = t^2 / 12 + t^4 / 720 + ...: it cancels as b and c do.
+    k[small] = 1 / 12 + s * (1 / 720 + s * (1 / 30240 + s * (1 / 1209600 + s / 47900160)))
+    return k
+
+
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Return u x v of vectors given component-first, (3, ...)."""
+    return np.stack([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                     u[0] * v[1] - u[1] * v[0]])
+
+
+def _product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Return the products of 3 x 3 and 3 x m blocks given component-first, (3, 3 or m, n)."""
+    return np.einsum('ijn,jkn->ikn', a, b)
+
+
+def _knot_rates(steps: np.ndarray, deltas: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """
+    Return the body-frame knot rates w (3, K) by Newton's method, and J_r(d)^-1 (3, 3, K - 1).
+
+    ``deltas`` are the segments' d (3, K - 1).  N(d, v) = (d . v) C v + c v x (d x v), with
+    C = -b' / theta [d]x + c' / theta [d]x^2, is the body acceleration's term quadratic in
+    v = p'(h) = A w, A = J_r(d)^-1, at the end of the segment before knot j; d is fixed, so
+    N is an exact quadratic form Q_iab w_a w_b in the knot rate: with d . A w = d . w
+    (A^T d = d), Q_iab = (C A)_ia d_b + c ((A e_a) x ([d]x A e_b))_i.
+    """
+    b, c, db, dc = _coefficients(np.linalg.norm(deltas, axis=0))
+    skew = np.einsum('ijk,jn->ikn', EPSILON, deltas)
+    square = _product(skew, skew)
+    identity = np.eye(3)[..., None]
+    inverse = identity + 0.5 * skew + _inverse_coefficient(np.linalg.norm(deltas, axis=0)) * square
+    rates = np.zeros((3, steps.size + 1))
+    rates[:, 0] = deltas[:, 0] / steps[0]
+    rates[:, -1] = deltas[:, -1] / steps[-1]
+    if steps.size == 1:
+        return rates, inverse
+    # The interior knots' rows [L | U | b | D]: L and U stay, b and D take Newton's terms.
+    rows = np.zeros((3, 10, steps.size - 1))
+    rows[:, :3] = 2 * (identity - b * skew + c * square)[..., :-1] / steps[:-1]
+    rows[:, 3:6] = 2 * inverse[..., 1:] / steps[1:]
+    diagonal = (4 / steps[:-1] + 4 / steps[1:]) * identity
+    known = 6 * (deltas[:, :-1] / steps[:-1]**2 + deltas[:, 1:] / steps[1:]**2)
+    # The end rates are known: they move to the right-hand side.
+    known[:, 0] -= rows[:, :3, 0] @ rates[:, 0]
+    known[:, -1] -= rows[:, 3:6, -1] @ rates[:, -1]
+    rows[:, :3, 0] = 0.0
+    rows[:, 3:6, -1] = 0.0
+    part = slice(None, -1)  # the segment before each interior knot
+    turned = _product(skew[..., part], inverse[..., part])
+    form = (_product(-db[part] * skew[..., part] + dc[part] * square[..., part],
+                     inverse[..., part])[:, :, None] * deltas[None, None, :, part]
+            + c[part] * _cross(inverse[:, :, None, part], turned[:, None]))
+    form = 0.5 * (form + np.swapaxes(form, 1, 2))
+    previous = 0.0
+    for _ in range(MAX_ITERATIONS):
+        interior = rates[:, 1:-1]
+        # N's Jacobian is 2 Q w, so N = (2 Q w) w / 2 and Newton's system for the new w is
+        # (M + 2 Q w) w_new = known - N + 2 Q w w = known + N.
+        gradient = 2 * np.einsum('iabn,bn->ian', form, interior)
+        rows[:, 6] = known + 0.5 * np.einsum('ian,an->in', gradient, interior)
+        rows[:, 7:] = diagonal + gradient
+        new = _block_tridiagonal_solve(rows)
+        step = float(np.max(np.abs(new - interior)))
+        rates[:, 1:-1] = new
+        # What is left after this step, were the convergence only linear at the rate seen,
+        # r = step / previous: r / (1 - r) times the step.  Newton's leaves less.
+        left = step if step >= previous else step * step / (previous - step)
+        if left <= TOLERANCE * float(np.max(np.abs(rates))):
+            return rates, inverse
+        previous = step
+    raise ValueError(f'times and matrices: the knot rates did not converge in {MAX_ITERATIONS}'
+                     f' Newton steps (last step {step:.3g} rad/s)')
+
+
+def _inverse(blocks: np.ndarray) -> np.ndarray:
+    """Return the inverses of 3 x 3 blocks (3, 3, n) by cofactors: LAPACK's batch is slower."""
+    flat = blocks.reshape(9, -1)
+    factors = flat[_COFACTORS]
+    adjugate = factors[0] * factors[1] - factors[2] * factors[3]
+    # Expansion along row 0: its cofactors are the adjugate's column 0.
+    determinant = np.einsum('jn,jn->n', flat[:3], adjugate[::3])
+    return (adjugate / determinant).reshape(blocks.shape)
+
+
+def _block_tridiagonal_solve(rows: np.ndarray) -> np.ndarray:
+    """
+    Solve L_j x_j-1 + D_j x_j + U_j x_j+1 = b_j for x (3, n), rows [L | U | b | D] (3, 10, n).
+
+    L_0 and U_n-1 must be zero.  Block cyclic reduction: each level solves the odd rows for
+    their unknowns in terms of their even neighbours, all at once, and leaves a system of
+    the even rows half as long, until DENSE_BLOCKS rows or fewer are left for LAPACK; the
+    odd unknowns then follow back up the levels.  No pivoting across blocks, as in block
+    LU: the spline's system is block diagonally dominant (|J_r| <= 1, |J_r^-1| <= pi / 2).
+    """
+    levels: List[np.ndarray] = []
+    while rows.shape[-1] > DENSE_BLOCKS:
+        keep, drop = (rows.shape[-1] + 1) // 2, rows.shape[-1] // 2
+        odd = rows[..., 1::2]
+        # Odd row 2j + 1: x = y_b - y_L x_2j - y_U x_2j+2, with y = D^-1 [L, U, b]; its even
+        # neighbours 2j + 2 (through their L) and 2j (through their U) take y in.
+        solved = _product(_inverse(odd[:, 7:]), odd[:, :7])
+        left = _product(rows[:, :3, 2::2], solved[..., :keep - 1])
+        right = _product(rows[:, 3:6, 0:2 * drop:2], solved)
+        levels.append(solved)
+        rows = rows[..., ::2] * _KEEP[:, None]
+        rows[:, _FROM_LEFT, 1:] -= left
+        rows[:, _FROM_RIGHT, :drop] -= right
+    x = _dense_solve(rows)
+    for solved in reversed(levels):
+        keep, drop = x.shape[-1], solved.shape[-1]
+        # The last odd row has no right neighbour when n is even: x_n = 0 there.
+        padded = np.concatenate([x, np.zeros((3, drop + 1 - keep))], axis=-1)
+        neighbours = np.concatenate([padded[:, :drop], padded[:, 1:]])
+        full = np.empty((3, keep + drop))
+        full[:, ::2] = x
+        full[:, 1::2] = solved[:, 6] - np.einsum('ijn,jn->in', solved[:, :6], neighbours)
+        x = full
+    return x
+
+
+def _dense_solve(rows: np.ndarray) -> np.ndarray:
+    """Do :func:`_block_tridiagonal_solve` for n <= DENSE_BLOCKS, as one dense system."""
+    count = rows.shape[-1]
+    positions, valid = _dense_positions(count)
+    matrix = np.zeros(9 * count * count)
+    matrix[positions] = rows[:, _BLOCKS][valid]
+    return np.linalg.solve(matrix.reshape(3 * count, 3 * count),
+                           rows[:, 6].T.reshape(-1)).reshape(count, 3).T
+
+
+@functools.lru_cache(maxsize=DENSE_BLOCKS)
+def _dense_positions(count: int) -> Tuple[np.ndarray, np.ndarray]:
+    """Return where rows[:, _BLOCKS] of n = ``count`` rows go in the dense (3n, 3n), flat."""
+    row, column, block = np.meshgrid(np.arange(3), np.arange(9), np.arange(count),
+                                     indexing='ij')
+    # L multiplies x_j-1, U x_j+1 and D x_j.
+    other = block + np.repeat([-1, 1, 0], 3)[column]
+    valid = (other >= 0) & (other < count)
+    flat = (3 * block + row) * 3 * count + 3 * other + column % 3
+    return flat[valid], valid

@@ -1,0 +1,128 @@
+"""
+A piecewise path through K waypoints in time: each segment timed, the jumps of omega between.
+
+Segment k lasts its share of the knot times, t_(k+1) - t_k, or longer where a limit needs it:
+each segment is timed as two orientations are (:func:`so3_interp.trajectory.timing.time_path`,
+its own shortest duration under ``max_angular_velocity`` and ``max_angular_acceleration``,
+never below its share).  The rest-to-rest profiles (``cubic``, ``quintic``, ``trapezoidal``)
+stop at every waypoint, so omega is continuous there (0); ``linear`` keeps the knot times and
+its omega jumps at the interior waypoints, by :attr:`Through.jumps`.  An interior knot's sample
+is the first of the segment it starts, as on the grid of
+:func:`so3_interp.paths.waypoints.sample_grid`.
+
+The spline (:class:`so3_interp.trajectory.spline.RotationSpline`) is timed as a whole
+instead (:func:`time_spline`): it keeps its knot times, all stretched by the one factor that
+keeps its peak |omega| and |alpha| within the limits, never below the requested duration.
+Its omega and alpha are continuous at every waypoint, so its jumps are 0.
+"""
+
+from dataclasses import dataclass
+from functools import partial
+from typing import Optional
+
+import numpy as np
+
+from .rates import candidate_path, candidate_rates
+from .spline import RotationSpline
+from .timing import COARSE_GRID, LOCAL_GRID, shortest_duration, time_path
+from ..comparison.piecewise import Piecewise
+from ..paths.geodesic import sample_times
+from ..rotations.validation import exact
+
+
+@dataclass(frozen=True)
+class Through:
+    """The samples of a piecewise path in time, with their rates (fixed frame) and peaks."""
+
+    tau: np.ndarray  # (N,) s, every waypoint's time among them
+    knots: np.ndarray  # (K,) the waypoints' times, s
+    s: np.ndarray  # (N,) each sample's parameter on its segment
+    angles: Optional[np.ndarray]  # (N, 3) for an Euler sequence, continuous through waypoints
+    matrices: np.ndarray  # (N, 3, 3)
+    angular_velocity: np.ndarray  # (N, 3) rad/s
+    angular_acceleration: np.ndarray  # (N, 3) rad/s^2
+    jumps: np.ndarray  # (K,) |omega after - omega before| at each waypoint (0 at the ends)
+    peak_angular_velocity: float  # rad/s, over every segment's samples and search points
+    peak_angular_acceleration: float  # rad/s^2, likewise; a jump's step is not in it
+
+    @property
+    def duration(self) -> float:
+        """T, the time from the first waypoint to the last."""
+        return float(self.knots[-1])
+
+
+def time_piecewise(piecewise: Piecewise, knots, timing: str, max_angular_velocity: float = 0.0,
+                   max_angular_acceleration: float = 0.0) -> Through:
+    """
+    Time each segment of ``piecewise`` from its knot times (K,) under profile ``timing``.
+
+    ``knots`` are the waypoints' times before any limit (see
+    :func:`so3_interp.paths.waypoints.knot_times`); the result's knots are those after it.
+    """
+    knots = exact(knots, 'knots', (len(piecewise.counts) + 1,))
+    parts, ends = [], [0.0]
+    for comparison, line, n, share in zip(piecewise.comparisons, piecewise.segments,
+                                          piecewise.counts, np.diff(knots)):
+        timed = time_path(partial(candidate_rates, comparison, line), timing,
+                          sample_times(int(n) + 1), float(share), max_angular_velocity,
+                          max_angular_acceleration)
+        angles, matrices = candidate_path(comparison, line, timed.s)
+        parts.append((timed, angles, matrices, ends[-1]))
+        ends.append(ends[-1] + timed.duration)
+
+    def joined(values):
+        # Each segment's last sample is the next one's first: keep it only for the last.
+        return np.concatenate([v[:-1] for v in values] + [values[-1][-1:]])
+
+    omegas = [timed.angular_velocity for timed, *_ in parts]
+    jumps = np.zeros(len(knots))
+    jumps[1:-1] = [np.linalg.norm(after[0] - before[-1])
+                   for before, after in zip(omegas[:-1], omegas[1:])]
+    angles = None if parts[0][1] is None else joined([a for _, a, _, _ in parts])
+    return Through(
+        tau=joined([timed.tau + start for timed, _, _, start in parts]),
+        knots=np.array(ends), s=joined([timed.s for timed, *_ in parts]), angles=angles,
+        matrices=joined([m for _, _, m, _ in parts]), angular_velocity=joined(omegas),
+        angular_acceleration=joined([timed.angular_acceleration for timed, *_ in parts]),
+        jumps=jumps,
+        peak_angular_velocity=max(timed.peak_angular_velocity for timed, *_ in parts),
+        peak_angular_acceleration=max(timed.peak_angular_acceleration for timed, *_ in parts))
+
+
+def time_spline(spline: RotationSpline, tau, max_angular_velocity: float = 0.0,
+                max_angular_acceleration: float = 0.0) -> Through:
+    """
+    Sample ``spline`` at ``tau`` (N,) within its knot times, stretched to honour the limits.
+
+    The peaks are searched as :func:`so3_interp.trajectory.timing.time_path` searches them:
+    on the samples and COARSE_GRID points of every segment, then on LOCAL_GRID points across
+    the two cells beside the largest |omega| and the largest |alpha|.  Stretching every time
+    by c >= 1 divides omega by c and alpha by c^2, so c follows in closed form.
+    """
+    tau = np.asarray(tau, dtype=np.float64)
+    matrices, omega, alpha = spline(tau)
+    peaks = [np.linalg.norm(omega, axis=-1).max(), np.linalg.norm(alpha, axis=-1).max()]
+    if max_angular_velocity > 0 or max_angular_acceleration > 0:
+        knots = spline.times
+        cell = np.diff(knots)[:, None] / (COARSE_GRID - 1)
+        coarse = (knots[:-1, None] + cell * np.arange(COARSE_GRID)).ravel()
+        _, coarse_omega, coarse_alpha = spline(np.minimum(coarse, knots[-1]))
+        for k, rates in enumerate((coarse_omega, coarse_alpha)):
+            at = int(np.argmax(np.linalg.norm(rates, axis=-1)))
+            width = cell[min(at // COARSE_GRID, len(cell) - 1), 0]
+            local = np.clip(coarse[at] + np.linspace(-width, width, LOCAL_GRID), knots[0],
+                            knots[-1])
+            refined = spline(local)[1 + k]
+            peaks[k] = max(peaks[k], np.linalg.norm(rates, axis=-1).max(),
+                           np.linalg.norm(refined, axis=-1).max())
+    # The stretch is a duration in units of the knots' own span: at least 1, never shorter.
+    factor = shortest_duration(float(peaks[0]), float(peaks[1]), 1.0, max_angular_velocity,
+                               max_angular_acceleration)
+    span = float(spline.times[-1] - spline.times[0])
+    return Through(tau=(tau - spline.times[0]) * factor,
+                   knots=(spline.times - spline.times[0]) * factor,
+                   s=(tau - spline.times[0]) / span, angles=None, matrices=matrices,
+                   angular_velocity=omega / factor, angular_acceleration=alpha / factor**2,
+                   jumps=np.zeros(spline.times.size),
+                   peak_angular_velocity=float(peaks[0]) / factor,
+                   peak_angular_acceleration=float(peaks[1]) / factor**2)
