@@ -5,6 +5,12 @@ This holds everything the node does apart from ROS plumbing: validation, the cho
 candidate, the samples, their timing and rates (:mod:`so3_interp.trajectory.timing`,
 :mod:`so3_interp.trajectory.rates`) and the report.  :func:`plan` never raises on bad input;
 it answers with ``level == "ERROR"``, empty samples and the reason.
+
+A request with ``waypoints`` or ``times``, or for the ``spline``, goes through K >= 2
+orientations (:mod:`so3_interp.trajectory.through`): each segment its best line of the
+parameterization, the Euler sets chosen by dynamic programming
+(:mod:`so3_interp.comparison.piecewise`), or the C2 spline through all of them.  Without
+them a request is the two-orientation plan it always was.
 """
 
 from dataclasses import dataclass, field
@@ -16,15 +22,22 @@ import numpy as np
 
 from .comparison.candidates import compare_rotations, Comparison, MAX_SAMPLES, PARAMETERIZATIONS
 from .comparison.near_lock import check_lock_tolerance, LOCK_TOLERANCE
+from .comparison.piecewise import best_piecewise, Piecewise
 from .paths.geodesic import geodesic_quaternions, sample_times
 from .paths.lines import COMBINATIONS, TRANSITIONS
-from .paths.metrics import distance, NORMS
+from .paths.metrics import distance, NORMS, path_length
+from .paths.waypoints import knot_times, piecewise_geodesic, sample_grid, segment_samples
 from .rotations.quaternions import (canonical_quaternion, matrix_from_quaternion,
                                     normalize_quaternion, quaternion_from_rotation,
                                     same_hemisphere, UNIT_TOL)
 from .rotations.validation import choice, describe, exact, integer
 from .trajectory.rates import candidate_path, candidate_rates
+from .trajectory.spline import RotationSpline
+from .trajectory.through import Through, time_piecewise, time_spline
 from .trajectory.timing import MAX_DURATION, PROFILES, time_path, Timed
+
+#: Every parameterization of a plan: those compared, and the spline through the waypoints.
+PLAN_PARAMETERIZATIONS = PARAMETERIZATIONS + ('spline',)
 
 
 @dataclass(frozen=True)
@@ -46,6 +59,13 @@ class PlanRequest:
     max_angular_velocity: float = 0.0  # rad/s; 0: no limit
     max_angular_acceleration: float = 0.0  # rad/s^2; 0: no limit
     lock_tolerance: float = LOCK_TOLERANCE  # rad: this near gimbal lock counts as locked
+    # Orientations (x, y, z, w) to pass between start and goal, in order.
+    waypoints: Sequence[Sequence[float]] = ()
+    # Knot times (s) of start, waypoints and goal, strictly increasing; they replace
+    # duration.  Empty: spaced in proportion to the geodesic angles over duration.
+    times: Sequence[float] = ()
+    # Positions (m) of the waypoints; empty: on the line from start to goal, by knot time.
+    waypoint_positions: Sequence[Sequence[float]] = ()
 
 
 @dataclass(frozen=True)
@@ -77,6 +97,8 @@ class Plan:
     s: np.ndarray = field(default_factory=lambda: np.zeros(0))  # the path's parameter s(tau_i)
     peak_angular_velocity: float = 0.0  # rad/s
     peak_angular_acceleration: float = 0.0  # rad/s^2
+    knots: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (K,) waypoints' times, s
+    piecewise: Optional[Piecewise] = None  # through waypoints: each segment's chosen line
 
     @property
     def ok(self) -> bool:
@@ -103,7 +125,7 @@ def plan(request: PlanRequest) -> Plan:
 
 
 def _plan(request: PlanRequest) -> Plan:
-    choice(request.parameterization, 'parameterization', PARAMETERIZATIONS)
+    choice(request.parameterization, 'parameterization', PLAN_PARAMETERIZATIONS)
     choice(request.combination, 'combination', COMBINATIONS + ('best',))
     choice(request.transition, 'transition', TRANSITIONS + ('best',))
     samples = integer(request.samples, 'samples', 2, MAX_SAMPLES)
@@ -118,7 +140,10 @@ def _plan(request: PlanRequest) -> Plan:
     lock_tolerance = check_lock_tolerance(request.lock_tolerance)
     warnings = []
     quats = []
-    for name, raw in (('start', request.start), ('goal', request.goal)):
+    named = ([('start', request.start)]
+             + [(f'waypoints[{i}]', q) for i, q in enumerate(request.waypoints)]
+             + [('goal', request.goal)])
+    for name, raw in named:
         q = exact(raw, f'{name} quaternion', (4,))
         unit = normalize_quaternion(q, f'{name} quaternion')
         length = math.hypot(*q)  # no overflow for huge components
@@ -128,6 +153,10 @@ def _plan(request: PlanRequest) -> Plan:
         quats.append(unit)
     positions = [exact(p, f'{name} position', (3,)) for name, p in
                  (('start', request.start_position), ('goal', request.goal_position))]
+    limits = (max_velocity, max_acceleration)
+    if len(request.waypoints) or len(request.times) or request.parameterization == 'spline':
+        return _plan_through(request, quats, positions, samples, duration, tolerance, limits,
+                             lock_tolerance, warnings)
     # Rotations of quaternions just normalized: compare's checks of them would be redundant.
     start, goal = matrix_from_quaternion(np.stack(quats))
     comparison = compare_rotations(start, goal, request.parameterization,
@@ -164,7 +193,74 @@ def _plan(request: PlanRequest) -> Plan:
                 linear_acceleration=timed.acceleration[:, None] * delta,
                 duration=timed.duration, s=timed.s,
                 peak_angular_velocity=timed.peak_angular_velocity,
-                peak_angular_acceleration=timed.peak_angular_acceleration)
+                peak_angular_acceleration=timed.peak_angular_acceleration,
+                knots=np.array([0.0, timed.duration]))
+
+
+def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, duration: float,
+                  tolerance: float, limits: Tuple[float, float], lock_tolerance: float,
+                  warnings: list) -> Plan:
+    """Plan through the K orientations ``quats``: a piecewise line or the spline."""
+    matrices = matrix_from_quaternion(np.stack(quats))
+    given = len(request.times) > 0
+    knots = knot_times(matrices, None if given else duration, request.times if given else None)
+    if knots[-1] > MAX_DURATION:
+        raise ValueError(f'times must span at most {MAX_DURATION:g} s, got {knots[-1]!r}')
+    counts = segment_samples(knots, samples)
+    grid = sample_grid(knots, counts)
+    positions = _waypoint_positions(request, ends, knots)
+    if request.parameterization == 'spline':
+        if request.timing != 'linear':
+            raise ValueError(f'timing {request.timing} is not for the spline: it keeps its knot'
+                             ' times (linear), stretched as a whole only where a limit needs it')
+        piecewise, reference = None, piecewise_geodesic(matrices, counts)
+        through = time_spline(RotationSpline(knots, matrices), grid.tau, *limits)
+        sampled, distances = through.matrices, distance(through.matrices, reference,
+                                                        request.norm)
+    else:
+        piecewise = best_piecewise(matrices, request.parameterization, counts, request.norm,
+                                   lock_tolerance=lock_tolerance,
+                                   combination=request.combination,
+                                   transition=request.transition)
+        reference = piecewise_geodesic(piecewise.waypoints, counts)
+        through = time_piecewise(piecewise, knots, request.timing, *limits)
+        sampled, distances = piecewise.sample()[1], piecewise.distances()
+    deviation = float(np.max(distance(sampled, reference, 'angle')))
+    if tolerance > 0 and deviation > tolerance:
+        raise ValueError(f'path deviates {deviation:.6g} rad from the geodesic, more than'
+                         f' tolerance {tolerance!r}')
+    quaternions = canonical_quaternion(quaternion_from_rotation(through.matrices))
+    if np.dot(quaternions[0], quats[0]) < 0:
+        quaternions[0] = -quaternions[0]
+    delta = np.diff(positions, axis=0)[grid.segment]
+    report = _through_report(request, piecewise, through, distances, deviation,
+                             float(path_length(sampled)), float(path_length(reference)),
+                             warnings)
+    total = float(np.sum(distances)) if piecewise is None else piecewise.total
+    message = '; '.join(warnings) or (f'{samples} samples through {len(quats)} waypoints,'
+                                      f' total {total:.6g}')
+    return Plan('WARN' if warnings else 'OK', message, grid.tau / knots[-1],
+                same_hemisphere(quaternions), positions[grid.segment] + through.s[:, None] * delta,
+                through.angles, distances, report, None, tau=through.tau,
+                angular_velocity=through.angular_velocity,
+                angular_acceleration=through.angular_acceleration,
+                linear_velocity=through.speed[:, None] * delta,
+                linear_acceleration=through.acceleration[:, None] * delta,
+                duration=through.duration, s=through.s,
+                peak_angular_velocity=through.peak_angular_velocity,
+                peak_angular_acceleration=through.peak_angular_acceleration,
+                knots=through.knots, piecewise=piecewise)
+
+
+def _waypoint_positions(request: PlanRequest, ends: list, knots: np.ndarray) -> np.ndarray:
+    """Return the K positions (K, 3): given, else on the line from start to goal by time."""
+    inner = len(knots) - 2
+    if len(request.waypoint_positions) == 0:
+        fraction = knots[1:-1, None] / knots[-1]
+        middle = ends[0] + fraction * (ends[1] - ends[0])
+    else:
+        middle = exact(request.waypoint_positions, 'waypoint_positions', (inner, 3))
+    return np.concatenate([ends[0][None], middle.reshape(inner, 3), ends[1][None]])
 
 
 def _limit(value: float, name: str) -> float:
@@ -184,6 +280,53 @@ def _quaternions(start: np.ndarray, comparison: Comparison, matrices: Optional[n
     if np.dot(quaternions[0], start) < 0:
         quaternions[0] = -quaternions[0]
     return same_hemisphere(quaternions)
+
+
+def _through_report(request: PlanRequest, piecewise: Optional[Piecewise], through: Through,
+                    distances: np.ndarray, deviation: float, length: float,
+                    geodesic_length: float, warnings: list) -> Tuple[Tuple[str, str], ...]:
+    """Key/value rows of a plan through waypoints; for a piecewise Euler path, its choices."""
+    euler = piecewise is not None and piecewise.sets is not None
+    # The keys of a two-orientation plan first, then those of the waypoints; a label that
+    # differs between segments is "mixed", and each segment's follows below.
+    labels = [sorted({getattr(line, name) for line in piecewise.segments}) if euler else ['n/a']
+              for name in ('combination', 'transition')]
+    offsets = piecewise.offsets if piecewise is not None else np.zeros(through.knots.size)
+    antipodal = piecewise is not None and any(c.antipodal for c in piecewise.comparisons)
+    rows = [
+        ('parameterization', request.parameterization),
+        ('combination', labels[0][0] if len(labels[0]) == 1 else 'mixed'),
+        ('transition', labels[1][0] if len(labels[1]) == 1 else 'mixed'),
+        ('norm', request.norm),
+        ('samples', str(distances.size)),
+        ('total', _number(np.sum(distances) if piecewise is None else piecewise.total)),
+        ('max', _number(np.max(distances))),
+        ('mean', _number(np.mean(distances))),
+        ('geodesic_angle', _number(geodesic_length)),
+        ('path_length', _number(length)),
+        ('max_angle_deviation', _number(deviation)),
+        ('start_singular', str(euler and piecewise.sets[0] == 'locked').lower()),
+        ('goal_singular', str(euler and piecewise.sets[-1] == 'locked').lower()),
+        ('start_lock_offset', _number(offsets[0])),
+        ('goal_lock_offset', _number(offsets[-1])),
+        ('antipodal', str(antipodal).lower()),
+        ('timing', request.timing),
+        ('duration', _number(through.duration)),
+        ('peak_angular_velocity', _number(through.peak_angular_velocity)),
+        ('peak_angular_acceleration', _number(through.peak_angular_acceleration)),
+        ('waypoints', str(through.knots.size)),
+        ('largest_angular_velocity_jump', _number(np.max(through.jumps))),
+        ('knot_times', ' '.join(_number(t) for t in through.knots)),
+    ]
+    if euler:
+        rows.append(('sets', ' '.join(str(s) for s in piecewise.sets)))
+        rows.append(('locked_waypoints', ' '.join(str(k) for k in piecewise.locked) or 'none'))
+        for k, line in enumerate(piecewise.segments):
+            rows += [(f'segment.{k}.transition', line.transition),
+                     (f'segment.{k}.combination', line.combination),
+                     (f'segment.{k}.total', _number(line.total))]
+    rows += [('warning', w) for w in warnings]
+    return tuple(rows)
 
 
 def _report(request: PlanRequest, comparison: Comparison, candidate, deviation: float,

@@ -36,7 +36,9 @@ class Through:
 
     tau: np.ndarray  # (N,) s, every waypoint's time among them
     knots: np.ndarray  # (K,) the waypoints' times, s
-    s: np.ndarray  # (N,) each sample's parameter on its segment
+    s: np.ndarray  # (N,) each sample's parameter on its segment, 0 ... 1
+    speed: np.ndarray  # (N,) ds / dtau, 1/s, as the segment's position line moves
+    acceleration: np.ndarray  # (N,) d^2 s / dtau^2, 1/s^2
     angles: Optional[np.ndarray]  # (N, 3) for an Euler sequence, continuous through waypoints
     matrices: np.ndarray  # (N, 3, 3)
     angular_velocity: np.ndarray  # (N, 3) rad/s
@@ -81,7 +83,9 @@ def time_piecewise(piecewise: Piecewise, knots, timing: str, max_angular_velocit
     angles = None if parts[0][1] is None else joined([a for _, a, _, _ in parts])
     return Through(
         tau=joined([timed.tau + start for timed, _, _, start in parts]),
-        knots=np.array(ends), s=joined([timed.s for timed, *_ in parts]), angles=angles,
+        knots=np.array(ends), s=joined([timed.s for timed, *_ in parts]),
+        speed=joined([timed.speed for timed, *_ in parts]),
+        acceleration=joined([timed.acceleration for timed, *_ in parts]), angles=angles,
         matrices=joined([m for _, _, m, _ in parts]), angular_velocity=joined(omegas),
         angular_acceleration=joined([timed.angular_acceleration for timed, *_ in parts]),
         jumps=jumps,
@@ -118,10 +122,14 @@ def time_spline(spline: RotationSpline, tau, max_angular_velocity: float = 0.0,
     # The stretch is a duration in units of the knots' own span: at least 1, never shorter.
     factor = shortest_duration(float(peaks[0]), float(peaks[1]), 1.0, max_angular_velocity,
                                max_angular_acceleration)
-    span = float(spline.times[-1] - spline.times[0])
+    piece = np.clip(np.searchsorted(spline.times, tau, side='right') - 1, 0,
+                    spline.times.size - 2)
+    # The segment's position line moves uniformly in time between its knots.
+    steps = np.diff(spline.times)[piece]
     return Through(tau=(tau - spline.times[0]) * factor,
                    knots=(spline.times - spline.times[0]) * factor,
-                   s=(tau - spline.times[0]) / span, angles=None, matrices=matrices,
+                   s=(tau - spline.times[piece]) / steps, speed=1.0 / (factor * steps),
+                   acceleration=np.zeros(tau.size), angles=None, matrices=matrices,
                    angular_velocity=omega / factor, angular_acceleration=alpha / factor**2,
                    jumps=np.zeros(spline.times.size),
                    peak_angular_velocity=float(peaks[0]) / factor,
