@@ -321,6 +321,9 @@ def _through_report(request: PlanRequest, piecewise: Optional[Piecewise], throug
     if euler:
         rows.append(('sets', ' '.join(str(s) for s in piecewise.sets)))
         rows.append(('locked_waypoints', ' '.join(str(k) for k in piecewise.locked) or 'none'))
+        # At a locked waypoint the angles may jump within its family; the rotation does not.
+        rows += [(f'waypoint.{k}.angle_jump', _number(np.max(np.abs(piecewise.jumps[k]))))
+                 for k in piecewise.locked]
         for k, line in enumerate(piecewise.segments):
             rows += [(f'segment.{k}.transition', line.transition),
                      (f'segment.{k}.combination', line.combination),

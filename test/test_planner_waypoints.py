@@ -91,6 +91,21 @@ def test_the_report_names_every_segment_and_waypoint():
     assert float(report['geodesic_angle']) <= float(report['path_length'])
 
 
+def test_a_locked_waypoint_is_reported_and_the_rotation_runs_through_it():
+    identity = [0.0, 0.0, 0.0, 1.0]  # ZYZ's middle angle 0: only a + c is fixed
+    result = plan(PlanRequest(QUATS[0], QUATS[-1], 'ZYZ', waypoints=[QUATS[1], identity],
+                              samples=61))
+    report = dict(result.report)
+    assert report['locked_waypoints'] == '2' and report['sets'].split()[2] == 'locked'
+    jump = float(report['waypoint.2.angle_jump'])
+    assert 0.0 <= jump <= np.pi
+    at = int(np.flatnonzero(result.tau == result.knots[2])[0])
+    assert _same_rotation(result.quaternions[at], np.array(identity))
+    # The angles may jump there, the rotation does not: neighbours stay close.
+    steps = np.abs(np.sum(result.quaternions[1:] * result.quaternions[:-1], axis=1))
+    assert np.min(steps) > 0.95
+
+
 def test_linear_reports_the_jumps_and_rest_to_rest_has_none():
     linear = dict(_through('ZYZ', samples=41).report)
     quintic = dict(_through('ZYZ', samples=41, timing='quintic').report)
