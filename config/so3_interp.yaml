@@ -3,7 +3,8 @@
 # Each is checked on start and on every change (ros2 param set); a bad value is refused.
 /**/so3_interp:
   ros__parameters:
-    parameterization: geodesic  # XYZ ... ZYZ (12 sequences), geodesic, rotation_vector, quaternion
+    parameterization: geodesic  # XYZ ... ZYZ (12 sequences), geodesic, rotation_vector,
+                                #   quaternion, spline
     combination: best           # SSS ... LLL, best (Euler sequences only)
     transition: best            # 1A1B, 1A2B, 2A1B, 2A2B, best (Euler sequences only)
     samples: 100                # N, both ends included: 2 ... 100000

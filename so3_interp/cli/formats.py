@@ -215,3 +215,105 @@ def study_text(document: dict) -> str:
             'wins: pairs where this parameterization has the lowest D of all'
             f' {len(STUDY_PARAMETERIZATIONS)}\n\n')
     return head + _aligned(rows)
+
+
+def _report_float(report: dict, key: str, degrees: bool = False) -> float:
+    return float(_angles(float(report[key]), degrees))
+
+
+def _choice(report: dict, key: str) -> Optional[str]:
+    return None if report[key] == 'n/a' else report[key]
+
+
+def _through_summary(result: Plan, degrees: bool) -> dict:
+    """Return the numbers of a plan through waypoints; angles and rates in deg with ``degrees``."""
+    report = dict(result.report)
+    piecewise = result.piecewise
+    euler = piecewise is not None and piecewise.sets is not None
+    return {
+        'parameterization': report['parameterization'],
+        'transition': _choice(report, 'transition'),
+        'combination': _choice(report, 'combination'),
+        'total': float(report['total']), 'max': float(report['max']),
+        'geodesic_angle': _report_float(report, 'geodesic_angle', degrees),
+        'path_length': _report_float(report, 'path_length', degrees),
+        'max_angle_deviation': _report_float(report, 'max_angle_deviation', degrees),
+        'timing': report['timing'], 'duration': result.duration,
+        'peak_angular_velocity': _report_float(report, 'peak_angular_velocity', degrees),
+        'peak_angular_acceleration': _report_float(report, 'peak_angular_acceleration',
+                                                   degrees),
+        'largest_angular_velocity_jump': _report_float(report,
+                                                       'largest_angular_velocity_jump',
+                                                       degrees),
+        'knots': result.knots.tolist(),
+        'sets': list(piecewise.sets) if euler else None,
+        'locked_waypoints': list(piecewise.locked) if euler else None,
+        'segments': [{'transition': line.transition, 'combination': line.combination,
+                      'total': line.total} for line in piecewise.segments] if euler else None,
+    }
+
+
+def through_document(result: Plan, degrees: bool) -> dict:
+    """
+    Return the JSON object of ``path`` through waypoints (or the spline).
+
+    The keys of :func:`path_document` first (``transition`` and ``combination`` may be
+    ``"mixed"``), then the knots, the waypoint report and the rows.
+    """
+    summary = _through_summary(result, degrees)
+    report = dict(result.report)
+    head = {key: summary[key] for key in ('parameterization', 'transition', 'combination')}
+    return {**head, 'norm': report['norm'], 'samples': int(report['samples']),
+            'degrees': degrees,
+            **{key: value for key, value in summary.items() if key not in head},
+            'waypoints': int(report['waypoints']), 'rows': path_rows(result, degrees)}
+
+
+def through_comparison_document(results: Dict[str, Plan], sequence: str, norm: str,
+                                samples: int, timing: str, degrees: bool) -> dict:
+    """Return the JSON object of ``compare`` through waypoints: one entry per plan."""
+    summaries = {name: _through_summary(result, degrees) for name, result in results.items()}
+    return {'sequence': sequence, 'norm': norm, 'samples': samples, 'degrees': degrees,
+            'timing': timing, 'waypoints': int(dict(results[sequence].report)['waypoints']),
+            'knots': results['geodesic'].knots.tolist(),
+            'parameterizations': summaries}
+
+
+#: The columns of ``compare`` through waypoints: heading and key.
+THROUGH_COLUMNS = (('D', 'total'), ('max dev', 'max_angle_deviation'),
+                   ('length', 'path_length'), ('T (s)', 'duration'),
+                   ('peak |omega|', 'peak_angular_velocity'),
+                   ('peak |alpha|', 'peak_angular_acceleration'),
+                   ('omega jump', 'largest_angular_velocity_jump'))
+
+
+def through_comparison_text(document: dict) -> str:
+    """Return the human report of ``compare`` through waypoints."""
+    unit = _unit(document['degrees'])
+    rows = document['parameterizations']
+    best = rows[document['sequence']]
+    count = document['waypoints']
+    out = [f'Through {count} orientations (start, {count - 2} waypoints, goal): each'
+           f" parameterization's best path, norm {document['norm']},"
+           f" N = {document['samples']} samples, timing {document['timing']}"
+           + ('' if document['timing'] == 'linear' else ' (the spline: linear)')
+           + f"; angles in {'degrees' if document['degrees'] else 'radians'}",
+           "the geodesic's knot times (s): " + ' '.join(f'{t:.4g}' for t in document['knots']),
+           f'D = sum of d(t_i) from the piecewise geodesic; max dev, length in {unit};'
+           f' rates in {unit}/s, {unit}/s^2; omega jump: the largest at a waypoint', '']
+    table = [['parameterization'] + [heading for heading, _ in THROUGH_COLUMNS]]
+    for name, row in rows.items():
+        table.append([name] + [f'{row[key]:.4f}' for _, key in THROUGH_COLUMNS])
+    out.append(_aligned(table).rstrip('\n'))
+    out.append('')
+    locked = best['locked_waypoints']
+    out.append(f"{document['sequence']}, its best piecewise path: solution sets"
+               f" {' '.join(str(s) for s in best['sets'])} at the waypoints"
+               + (f" (locked: {' '.join(map(str, locked))})" if locked else '')
+               + f", D = {best['total']:.4f}")
+    segments = [['segment', 'transition', 'combination', 'D']]
+    for k, line in enumerate(best['segments']):
+        segments.append([f'{k} -> {k + 1}', line['transition'], line['combination'],
+                         f"{line['total']:.4f}"])
+    out.append(_aligned(segments).rstrip('\n'))
+    return '\n'.join(out) + '\n'

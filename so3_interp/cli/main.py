@@ -3,7 +3,8 @@ The so3-interp command line: the thesis experiment, sampled paths, a random-pair
 
 ``so3-interp compare`` prints the 4 x 8 table of thesis Table 5.1 for two boundary
 orientations, ``so3-interp path`` the samples of one candidate path, ``so3-interp study``
-the best candidate's distance over random pairs for every parameterization.  All the math
+the best candidate's distance over random pairs for every parameterization.  ``compare``
+and ``path`` also go through waypoints (--via, --via-quat, --waypoints, --times).  All the math
 is the core's; this module parses, calls and prints.  No ROS is imported on this path.
 Bad arguments give one line on stderr and exit code 2.
 """
@@ -15,15 +16,18 @@ import sys
 import time
 from typing import Callable, List, Optional, TextIO
 
+import numpy as np
+
 from . import formats, plots
-from .args import (add_boundaries, boundary, check_output, euler_sequence, Parser,
+from .args import (add_boundaries, add_waypoints, boundary, check_output, euler,
+                   euler_sequence, knot_times, Parser, read_waypoints, shown, unit_quaternion,
                    write_atomic)
 from .. import study
-from ..comparison.candidates import compare, MAX_SAMPLES, PARAMETERIZATIONS
+from ..comparison.candidates import compare, MAX_SAMPLES
 from ..comparison.near_lock import check_lock_tolerance, LOCK_TOLERANCE, MAX_LOCK_TOLERANCE
 from ..paths.lines import COMBINATIONS, TRANSITIONS
 from ..paths.metrics import NORMS
-from ..planner import plan, PlanRequest
+from ..planner import plan, PLAN_PARAMETERIZATIONS, PlanRequest
 from ..rotations.quaternions import quaternion_from_matrix
 from ..rotations.sequences import SEQUENCES
 from ..rotations.validation import integer
@@ -83,6 +87,8 @@ def _samples(args: argparse.Namespace) -> int:
 def _limit(args: argparse.Namespace, flag: str) -> float:
     """Return a rate limit in radians: finite, >= 0 (0: none), in degrees with --degrees."""
     value = getattr(args, flag[2:].replace('-', '_'))
+    if value is None:
+        return 0.0
     if not math.isfinite(value) or value < 0:
         raise ValueError(f'{flag} must be a finite number >= 0 (0: no limit), got {value:g}')
     return math.radians(value) if args.degrees else value
@@ -107,9 +113,139 @@ def _ends(args: argparse.Namespace, sequence: Optional[str], why: str):
     return matrices, kinds
 
 
+def _through(args: argparse.Namespace) -> bool:
+    """Return True if the command line names waypoints or knot times."""
+    return bool(args.via) or args.waypoints is not None or args.times is not None
+
+
+def _orientations(args: argparse.Namespace, sequence: Optional[str], why: str):
+    """
+    Return the K >= 2 rotation matrices, start to goal, and their knot times or None.
+
+    They come from --start, the --via and --via-quat in command-line order and --goal, or
+    all from a --waypoints file; warnings go to stderr.
+    """
+    times = None
+    if args.waypoints is not None:
+        where = f'--waypoints {args.waypoints!r}'
+        for end in ('start', 'goal'):
+            for form in ('', '_quat', '_matrix'):
+                if getattr(args, end + form) is not None:
+                    raise ValueError(f"--{end}{form.replace('_', '-')} is not for {where}: the"
+                                     ' file holds every orientation, start and goal too')
+        if args.via:
+            flag, values = args.via[0]
+            raise ValueError(f'{flag} {shown(values)} is not for {where}: the file holds'
+                             ' every orientation, the waypoints too')
+        matrices, times, warnings = read_waypoints(args.waypoints, sequence, why,
+                                                   args.degrees)
+        if times is not None and args.times is not None:
+            raise ValueError(f'--times {shown(args.times)} is not for {where}, which has a'
+                             ' time column: give the times once')
+        if times is not None:
+            times = knot_times(times, f'{where} time', len(matrices))
+    else:
+        (start, goal), _ = _ends(args, sequence, why)
+        middle, warnings = [], []
+        for flag, values in args.via or []:
+            if flag == '--via':
+                middle.append(euler(values, flag, sequence, why, args.degrees))
+            else:
+                matrix, more = unit_quaternion(values, flag)
+                middle.append(matrix)
+                warnings += more
+        matrices = [start, *middle, goal]
+    for warning in warnings:
+        _warn(warning)
+    if args.times is not None:
+        times = knot_times(args.times, '--times', len(matrices))
+    if _through(args) and args.samples < len(matrices):
+        raise ValueError(f'--samples must be at least {len(matrices)} through'
+                         f' {len(matrices)} orientations (an interval per segment), got'
+                         f' {args.samples}')
+    return matrices, times
+
+
+def _duration(args: argparse.Namespace) -> float:
+    """Return --duration (default 1), checked: a finite number of seconds > 0."""
+    if args.duration is None:
+        return 1.0
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        raise ValueError(f'--duration must be a finite number of seconds > 0, got'
+                         f' {args.duration:g}')
+    return args.duration
+
+
+def _timing(args: argparse.Namespace, timing: str, spline: bool) -> List[float]:
+    """Return the two rate limits in radians, checked against --timing."""
+    limits = [_limit(args, flag) for flag in ('--max-angular-velocity',
+                                              '--max-angular-acceleration')]
+    if timing == 'linear' and limits[1] > 0 and not spline:
+        raise ValueError(f'--max-angular-acceleration {args.max_angular_acceleration:g} needs'
+                         ' --timing cubic, quintic or trapezoidal: linear steps its velocity'
+                         ' at both ends')
+    return limits
+
+
+def _request(args: argparse.Namespace, matrices, times, parameterization: str, samples: int,
+             duration: float, limits, tolerance: float, **options) -> PlanRequest:
+    """Return the planner's request through ``matrices`` (K, 3, 3)."""
+    quaternions = [quaternion_from_matrix(m) for m in matrices]
+    return PlanRequest(
+        start=quaternions[0], goal=quaternions[-1], parameterization=parameterization,
+        samples=samples, norm=args.norm, duration=duration, max_angular_velocity=limits[0],
+        max_angular_acceleration=limits[1], lock_tolerance=tolerance,
+        waypoints=quaternions[1:-1], times=() if times is None else times, **options)
+
+
+#: The rows of ``compare`` through waypoints, in this order.
+THROUGH_ROWS = SEQUENCES + ('geodesic', 'rotation_vector', 'quaternion', 'spline')
+
+
+def run_compare_through(args: argparse.Namespace, samples: int) -> str:
+    """Plan every parameterization through the waypoints; return its table or JSON."""
+    timing = 'linear' if args.timing is None else args.timing
+    limits = _timing(args, timing, spline=False)
+    if args.times is not None and args.duration is not None:
+        raise ValueError(f'--duration {args.duration:g} is not for --times'
+                         f' {shown(args.times)}: the knot times give the duration')
+    duration = _duration(args)
+    _prepare_plot(args)
+    matrices, times = _orientations(args, args.sequence, 'name their sequence with --sequence')
+    tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
+    if times is not None and args.duration is not None:
+        raise ValueError(f'--duration {args.duration:g} is not for the time column of'
+                         f' --waypoints {args.waypoints!r}: the knot times give the duration')
+    results = {}
+    for name in THROUGH_ROWS:
+        # The spline keeps its knot times: linear, stretched as a whole by a limit.
+        result = plan(_request(args, matrices, times, name, samples, duration, limits,
+                               tolerance, timing='linear' if name == 'spline' else timing,
+                               transition='best', combination='best'))
+        if not result.ok:
+            raise ValueError(result.message)
+        results[name] = result
+    document = formats.through_comparison_document(results, args.sequence, args.norm,
+                                                   samples, timing, args.degrees)
+    if args.plot is not None:
+        figure = plots.through_figure(
+            {f'{args.sequence} best piecewise': results[args.sequence],
+             'geodesic': results['geodesic'], 'spline': results['spline']},
+            np.stack(matrices), args.degrees)
+        write_atomic(args.plot, '--plot', lambda stream: plots.write_png(figure, stream))
+    return formats.to_json(document) if args.json else formats.through_comparison_text(document)
+
+
 def run_compare(args: argparse.Namespace) -> str:
     """Compare all 32 candidates of --sequence; return the text to print."""
     samples = _samples(args)
+    if _through(args):
+        return run_compare_through(args, samples)
+    for flag in ('--timing', '--duration', '--max-angular-velocity',
+                 '--max-angular-acceleration'):
+        if getattr(args, flag[2:].replace('-', '_')) is not None:
+            raise ValueError(f'{flag} is for compare through waypoints only (--via,'
+                             ' --via-quat, --waypoints or --times)')
     _prepare_plot(args)
     (start, goal), kinds = _ends(args, args.sequence, 'name their sequence with --sequence')
     tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
@@ -134,28 +270,34 @@ def run_path(args: argparse.Namespace) -> str:
                 raise ValueError(f'--{flag} {getattr(args, flag)} applies to the Euler'
                                  f' sequences only, not --parameterization'
                                  f' {args.parameterization}')
-    limits = [_limit(args, flag) for flag in ('--max-angular-velocity',
-                                              '--max-angular-acceleration')]
-    if args.timing == 'linear' and limits[1] > 0:
-        raise ValueError(f'--max-angular-acceleration {args.max_angular_acceleration:g} needs'
-                         ' --timing cubic, quintic or trapezoidal: linear steps its velocity'
-                         ' at both ends')
-    if not (math.isfinite(args.duration) and args.duration > 0):
-        raise ValueError(f'--duration must be a finite number of seconds > 0, got'
-                         f' {args.duration:g}')
+    spline = args.parameterization == 'spline'
+    if spline and args.timing != 'linear':
+        raise ValueError(f'--timing {args.timing} is not for --parameterization spline: it'
+                         ' keeps its knot times (linear), stretched as a whole where a limit'
+                         ' needs it')
+    limits = _timing(args, args.timing, spline)
+    duration = _duration(args)
     _prepare_plot(args)
     why = (f'say in which sequence with --sequence (one of {", ".join(SEQUENCES)});'
            f' --parameterization {args.parameterization} has none of its own')
-    (start, goal), _ = _ends(args, sequence, why)
+    matrices, times = _orientations(args, sequence, why)
     tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
-    result = plan(PlanRequest(
-        start=quaternion_from_matrix(start), goal=quaternion_from_matrix(goal),
-        parameterization=args.parameterization, combination=args.combination,
-        transition=args.transition, samples=samples, norm=args.norm, timing=args.timing,
-        duration=args.duration, max_angular_velocity=limits[0],
-        max_angular_acceleration=limits[1], lock_tolerance=tolerance))
+    if times is not None and args.duration is not None:
+        raise ValueError(f'--duration {args.duration:g} is not for knot times (--times or'
+                         ' the time column of --waypoints): they give the duration')
+    result = plan(_request(args, matrices, times, args.parameterization, samples, duration,
+                           limits, tolerance, combination=args.combination,
+                           transition=args.transition, timing=args.timing))
     if not result.ok:
         raise ValueError(result.message)
+    if result.comparison is None:  # through waypoints or knot times, or the spline
+        if args.plot is not None:
+            figure = plots.through_figure({args.parameterization: result},
+                                          np.stack(matrices), args.degrees)
+            write_atomic(args.plot, '--plot', lambda stream: plots.write_png(figure, stream))
+        if args.format == 'json':
+            return formats.to_json(formats.through_document(result, args.degrees))
+        return formats.path_csv(result, args.degrees)
     candidate = result.comparison.select(args.transition, args.combination)
     if args.plot is not None:
         figure = plots.path_figure(result, candidate, args.degrees)
@@ -204,6 +346,24 @@ def _lock_tolerance(parser: argparse.ArgumentParser) -> None:
                         f' that much; 0 to {MAX_LOCK_TOLERANCE:g}, default {LOCK_TOLERANCE:g}')
 
 
+def _timing_options(parser: argparse.ArgumentParser, compare: bool) -> None:
+    only = ' (through waypoints only)' if compare else ''
+    parser.add_argument('--timing', choices=PROFILES, default=None if compare else 'linear',
+                        help=TIMING_HELP + only)
+    parser.add_argument('--duration', type=float, default=None, metavar='T',
+                        help='seconds from the first to the last sample; with a limit, the'
+                        ' least (the path takes longer where a limit needs it); not with'
+                        f' --times; default 1{only}')
+    parser.add_argument('--max-angular-velocity', type=float, default=None if compare else 0.0,
+                        metavar='W', help='largest |omega| of the timed path, rad/s (deg/s'
+                        f' with --degrees); default 0: no limit{only}')
+    parser.add_argument('--max-angular-acceleration', type=float,
+                        default=None if compare else 0.0, metavar='A',
+                        help='largest |alpha| of the timed path, rad/s^2 (deg/s^2 with'
+                        ' --degrees); not with --timing linear (but for the spline); default'
+                        f' 0: no limit{only}')
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the parser of all commands; each sets ``run`` to its function."""
     parser = Parser(prog=PROG, allow_abbrev=False, description=__doc__.strip().split('\n')[0])
@@ -212,13 +372,17 @@ def build_parser() -> argparse.ArgumentParser:
     sub = commands.add_parser(
         'compare', allow_abbrev=False, help='the 4 x 8 table of thesis Table 5.1',
         description='Measure all 32 candidate straight lines of an Euler sequence against the'
-        ' geodesic between two orientations, as thesis Table 5.1, and mark the best.')
+        ' geodesic between two orientations, as thesis Table 5.1, and mark the best.  Through'
+        ' waypoints (--via, --via-quat, --waypoints, --times): one row per parameterization,'
+        ' each its best path through them, and the sets chosen for the path of --sequence.')
     sub.add_argument('--sequence', required=True, choices=SEQUENCES,
                      help='the Euler sequence compared, and that of Euler-angle boundaries')
-    add_boundaries(sub, 'of --sequence')
+    add_boundaries(sub, 'of --sequence', required=False)
+    add_waypoints(sub, 'of --sequence')
     sub.add_argument('--degrees', action='store_true', help=DEGREES_HELP)
     sub.add_argument('--json', action='store_true', help='print one JSON object')
     _lock_tolerance(sub)
+    _timing_options(sub, compare=True)
     _common(sub, plot=True)
     sub.set_defaults(run=run_compare)
 
@@ -227,9 +391,12 @@ def build_parser() -> argparse.ArgumentParser:
         description='Sample one path: t, quaternion x y z w, the angles (Euler sequences),'
         ' d(t_i), then the time tau, the angular velocity omega (fixed frame) and |alpha|,'
         ' one row per sample.  With a --timing other than linear the samples are uniform in'
-        ' time (tau_i = i T / (N - 1)) and d(t_i) stays on the grid t_i = i / (N - 1).')
-    sub.add_argument('--parameterization', required=True, choices=PARAMETERIZATIONS,
-                     help='an Euler sequence, geodesic, rotation_vector or quaternion')
+        ' time (tau_i = i T / (N - 1)) and d(t_i) stays on the grid t_i = i / (N - 1).'
+        '  Through waypoints (--via, --via-quat, --waypoints, --times) the path passes each at'
+        ' its knot time, and t = tau / T.')
+    sub.add_argument('--parameterization', required=True, choices=PLAN_PARAMETERIZATIONS,
+                     help='an Euler sequence, geodesic, rotation_vector, quaternion or spline'
+                     ' (through waypoints: the C2 spline, linear timing only)')
     sub.add_argument('--combination', choices=COMBINATIONS + ('best',), default='best',
                      help='short/long way of each angle (Euler only); default best')
     sub.add_argument('--transition', choices=TRANSITIONS + ('best',), default='best',
@@ -237,21 +404,13 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_argument('--sequence', choices=SEQUENCES,
                      help='the sequence of Euler-angle boundaries when --parameterization is'
                      ' not one (for a sequence, the same one)')
-    add_boundaries(sub, 'of the sequence (--parameterization, or --sequence)')
+    add_boundaries(sub, 'of the sequence (--parameterization, or --sequence)', required=False)
+    add_waypoints(sub, 'of the sequence (--parameterization, or --sequence)')
     sub.add_argument('--degrees', action='store_true', help=PATH_DEGREES_HELP)
     sub.add_argument('--format', choices=('csv', 'json'), default='csv',
                      help='csv (a header row, then one row per sample) or json; default csv')
     _lock_tolerance(sub)
-    sub.add_argument('--timing', choices=PROFILES, default='linear', help=TIMING_HELP)
-    sub.add_argument('--duration', type=float, default=1.0, metavar='T',
-                     help='seconds from the first to the last sample; with a limit, the'
-                     ' least (the path takes longer where a limit needs it); default 1')
-    sub.add_argument('--max-angular-velocity', type=float, default=0.0, metavar='W',
-                     help='largest |omega| of the timed path, rad/s (deg/s with --degrees);'
-                     ' default 0: no limit')
-    sub.add_argument('--max-angular-acceleration', type=float, default=0.0, metavar='A',
-                     help='largest |alpha| of the timed path, rad/s^2 (deg/s^2 with'
-                     ' --degrees); not with --timing linear; default 0: no limit')
+    _timing_options(sub, compare=False)
     _common(sub, plot=True)
     sub.set_defaults(run=run_path)
 

@@ -9,10 +9,13 @@ from typing import BinaryIO
 import numpy as np
 
 from ..comparison.candidates import Candidate, Comparison, tied_best
-from ..paths.geodesic import geodesic_path
+from ..paths.geodesic import geodesic_path, relative_rotation_vector
 from ..paths.lines import COMBINATIONS, TRANSITIONS
 from ..paths.metrics import distance
 from ..planner import Plan
+from ..rotations.axis_angle import exp
+from ..rotations.matrices import relative_angle
+from ..rotations.quaternions import matrix_from_quaternion
 from ..study import Study, STUDY_PARAMETERIZATIONS
 from ..trajectory.rates import candidate_path
 from ..trajectory.timing import profile
@@ -110,6 +113,52 @@ def path_figure(result: Plan, candidate: Candidate, degrees: bool = False):
     return figure
 
 
+def through_deviation(result: Plan, waypoints: np.ndarray) -> np.ndarray:
+    """
+    Return the angle (N,) (rad) of each sample of a plan through ``waypoints`` (K, 3, 3).
+
+    It is measured from the piecewise geodesic at the sample's own segment and parameter s;
+    a sample within rounding of a knot takes the nearer of the two segments meeting there.
+    """
+    knots, tau = result.knots, result.tau
+    matrices = matrix_from_quaternion(result.quaternions)
+    motion = relative_rotation_vector(waypoints[:-1], waypoints[1:])
+    eps = 1e-9 * max(float(knots[-1]), 1.0)
+    angles = []
+    for shift in (-eps, eps):
+        segment = np.clip(np.searchsorted(knots, tau + shift, side='right') - 1, 0,
+                          knots.size - 2)
+        reference = waypoints[segment] @ exp(motion[segment] * result.s[:, None])
+        angles.append(relative_angle(matrices, reference))
+    return np.minimum(*angles)
+
+
+def through_figure(results, waypoints: np.ndarray, degrees: bool = False):
+    """
+    Plot the deviation from the piecewise geodesic and |omega| of plans through waypoints.
+
+    ``results`` maps a label to its Plan; vertical lines mark the knot times of the first.
+    """
+    scale, unit = (180.0 / np.pi, 'deg') if degrees else (1.0, 'rad')
+    figure = _figure(9.0, 6.5)
+    deviations, speeds = figure.subplots(2, 1, sharex=True)
+    for label, result in results.items():
+        deviations.plot(result.tau, scale * through_deviation(result, waypoints), label=label)
+        speeds.plot(result.tau, scale * np.linalg.norm(result.angular_velocity, axis=-1),
+                    label=label)
+    first = next(iter(results.values()))
+    for axes in (deviations, speeds):
+        for knot in first.knots:
+            axes.axvline(knot, color='0.6', linewidth=0.8, linestyle=':')
+    deviations.set(ylabel=f'angle from the piecewise geodesic ({unit})',
+                   title=f'Through {first.knots.size} orientations (dotted: their knot times),'
+                   f' timing {dict(first.report)["timing"]}, N = {first.t.size}')
+    deviations.legend(loc='best')
+    speeds.set(xlabel='tau (s)', ylabel=f'|omega| ({unit}/s)')
+    speeds.legend(loc='best')
+    return figure
+
+
 def study_figure(study: Study):
     """Plot one box of the best candidate's D per parameterization."""
     figure = _figure(11.0, 5.0)
@@ -124,6 +173,6 @@ def study_figure(study: Study):
     return figure
 
 
-def write_png(figure, stream: BinaryIO) -> None:
+def write_png(figure, stream: BinaryIO, dpi: int = 100) -> None:
     """Write ``figure`` as PNG to a binary stream."""
-    figure.savefig(stream, format='png', dpi=100)
+    figure.savefig(stream, format='png', dpi=dpi)

@@ -1,12 +1,14 @@
 """
-The so3_interp ROS 2 node: parameters, the ~/interpolate service, topics and the stream.
+The so3_interp ROS 2 node: parameters, the ~/interpolate service, ~/waypoints, topics, stream.
 
 Only an adapter: the planner (:mod:`so3_interp.planner`) does validation, the choice, the
 samples, their timing and rates; :mod:`so3_interp.ros.params` and
-:mod:`so3_interp.ros.schedule` hold the parameter rules, frames, stamps and the stream
-schedule.  The service callback answers first; the topics are published right after, from a
-guard condition, so they never delay the response.  The realtime stream publishes from a
-thread of its own (:class:`Stream`), so a request being planned does not hold it up.
+:mod:`so3_interp.ros.schedule` hold the parameter rules, frames, stamps, knot times and the
+stream schedule.  The service callback answers first; the topics are published right after,
+from a guard condition, so they never delay the response.  A Path on ~/waypoints is planned
+and published through the same guard condition, as a service call without the response.
+The realtime stream publishes from a thread of its own (:class:`Stream`), so a request being
+planned does not hold it up.
 """
 
 import array
@@ -18,6 +20,7 @@ from typing import Any, Callable, Deque, List, Optional, Tuple
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import (PoseArray, PoseStamped, QuaternionStamped, Transform, Twist,
                                Vector3, Vector3Stamped)
+from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
 import numpy as np
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
@@ -35,7 +38,8 @@ from std_msgs.msg import Float64MultiArray, Header, MultiArrayDimension
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 from .params import canonical, constraints, PARAMETERS, ParameterSpec, validate
-from .schedule import NS_PER_S, refusal, resolve_frame, Schedule, stamps, start_time
+from .schedule import (NS_PER_S, pose_times, refusal, resolve_frame, resolve_path_frame,
+                       Schedule, stamp_text, stamps, start_time)
 from ..planner import Plan, plan, PlanRequest
 
 LEVELS = {'OK': DiagnosticStatus.OK, 'WARN': DiagnosticStatus.WARN,
@@ -47,6 +51,8 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 #: ~/orientation and ~/angular_velocity keep this many messages, enough for a burst of 1000
 #: samples.
 STREAM_DEPTH = 1000
+#: ~/waypoints: every Path is a request, none is dropped while one is planned.
+WAYPOINTS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 #: The longest wait of the executor in :func:`spin` (s).
 SPIN_TIMEOUT = 0.25
 
@@ -59,6 +65,16 @@ class Answer:
     header: Header
     stream: str
     joint_name: str
+
+
+@dataclass
+class Report:
+    """A ~/report still to be published: the plan, its header, status name and more rows."""
+
+    plan: Plan
+    header: Header
+    name: str  # what asked: interpolate or waypoints
+    values: Tuple[Tuple[str, str], ...] = ()  # after the plan's rows (the request's echo)
 
 
 def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
@@ -140,7 +156,7 @@ def fill_trajectory(message: MultiDOFJointTrajectory, result: Plan, header: Head
     message.joint_names = [joint]
     points = _resize(message.points, len(result.t), lambda: MultiDOFJointTrajectoryPoint(
         transforms=[Transform()], velocities=[Twist()], accelerations=[Twist()]))
-    secs, nanosecs = stamps(0, result.t, result.duration)
+    secs, nanosecs = stamps(0, result.tau)
     for point, (x, y, z, w), position, velocity, acceleration, omega, alpha, sec, nanosec in zip(
             points, result.quaternions.tolist(), result.positions.tolist(),
             result.linear_velocity.tolist(), result.linear_acceleration.tolist(),
@@ -159,11 +175,12 @@ def fill_trajectory(message: MultiDOFJointTrajectory, result: Plan, header: Head
     return message
 
 
-def report_message(name: str, result: Plan, header: Header) -> DiagnosticArray:
-    """Make the ~/report message: one status, the plan's level, message and report rows."""
+def report_message(name: str, result: Plan, header: Header,
+                   values: Tuple[Tuple[str, str], ...] = ()) -> DiagnosticArray:
+    """Make the ~/report message: one status, the plan's level, message, report rows, values."""
     status = DiagnosticStatus(
         level=LEVELS[result.level], name=name, message=result.message,
-        values=[KeyValue(key=key, value=value) for key, value in result.report])
+        values=[KeyValue(key=key, value=value) for key, value in result.report + values])
     return DiagnosticArray(header=header, status=[status])
 
 
@@ -187,7 +204,7 @@ class Interpolator(Node):
         self._trajectory_message = MultiDOFJointTrajectory()
         self._rates: List[Vector3Stamped] = []  # omega of each pose, for the stream
         self._fresh: Optional[Answer] = None
-        self._reports: Deque[Tuple[Plan, Header]] = deque()
+        self._reports: Deque[Report] = deque()
         self._stream: Optional[Stream] = None
         # Added before declaring, so overrides from -p or a params file are checked too.
         self.add_pre_set_parameters_callback(self._canonical_parameters)
@@ -206,9 +223,12 @@ class Interpolator(Node):
                                                  LATCHED)
         self._distance = self.create_publisher(Float64MultiArray, '~/distance', 10)
         self._report = self.create_publisher(DiagnosticArray, '~/report', LATCHED)
-        # Triggered by the service callback: the executor runs it after sending the response.
+        # Triggered by the service callback (the executor runs it after sending the response)
+        # and by the ~/waypoints callback.
         self._publish_guard = self.create_guard_condition(self._publish_topics)
         self._service = self.create_service(GetPlan, '~/interpolate', self._interpolate)
+        self._waypoints = self.create_subscription(Path, '~/waypoints', self._on_waypoints,
+                                                   WAYPOINTS_QOS)
         self.get_logger().info(f'serving {self._service.service_name}')
 
     def _canonical_parameters(self, parameters: List[Parameter]) -> List[Parameter]:
@@ -245,44 +265,100 @@ class Interpolator(Node):
         header = response.plan.header
         header.frame_id, reason = resolve_frame(start.header.frame_id, goal.header.frame_id,
                                                 values['frame_id'])
-        t0 = start_time(start.header.stamp.sec, start.header.stamp.nanosec,
-                        self.get_clock().now().nanoseconds)
-        header.stamp.sec, header.stamp.nanosec = divmod(t0, NS_PER_S)
+        t0 = self._start(header, start.header.stamp)
         if reason is None:
             q0, q1 = start.pose.orientation, goal.pose.orientation
             p0, p1 = start.pose.position, goal.pose.position
-            result = plan(PlanRequest(
+            result = plan(self._request(
                 start=(q0.x, q0.y, q0.z, q0.w), goal=(q1.x, q1.y, q1.z, q1.w),
-                parameterization=values['parameterization'],
-                combination=values['combination'], transition=values['transition'],
-                samples=values['samples'], norm=values['norm'], tolerance=request.tolerance,
-                start_position=(p0.x, p0.y, p0.z), goal_position=(p1.x, p1.y, p1.z),
-                timing=values['timing'], duration=values['duration'],
-                max_angular_velocity=values['max_angular_velocity'],
-                max_angular_acceleration=values['max_angular_acceleration'],
-                lock_tolerance=values['lock_tolerance']))
+                tolerance=request.tolerance, start_position=(p0.x, p0.y, p0.z),
+                goal_position=(p1.x, p1.y, p1.z)))
         else:
             result = refusal(reason)
+        response.plan.poses = self._serve(result, header, t0, Report(result, header,
+                                                                     'interpolate'))
+
+    def _on_waypoints(self, path: Path) -> None:
+        try:
+            self._plan_waypoints(path)
+        except Exception as error:  # as the service: a raising callback would stop the node
+            self.get_logger().error(f'waypoints failed: {error!r}')
+
+    def _plan_waypoints(self, path: Path) -> None:
+        """Plan through a Path's poses and publish what a service call publishes."""
+        header = Header()
+        header.frame_id, reason = resolve_path_frame(
+            path.header.frame_id, [pose.header.frame_id for pose in path.poses],
+            self._values['frame_id'])
+        t0 = self._start(header, path.header.stamp)
+        times: Tuple[float, ...] = ()
+        if reason is None and len(path.poses) < 2:
+            reason = f'a Path of waypoints needs at least 2 poses, got {len(path.poses)}'
+        if reason is None:
+            times, reason = pose_times([pose.header.stamp.sec * NS_PER_S
+                                        + pose.header.stamp.nanosec for pose in path.poses])
+        if reason is None:
+            quaternions = [(o.x, o.y, o.z, o.w) for o in
+                           (pose.pose.orientation for pose in path.poses)]
+            positions = [(p.x, p.y, p.z) for p in (pose.pose.position for pose in path.poses)]
+            result = plan(self._request(
+                start=quaternions[0], goal=quaternions[-1], waypoints=quaternions[1:-1],
+                times=times, start_position=positions[0], goal_position=positions[-1],
+                waypoint_positions=positions[1:-1]))
+        else:
+            result = refusal(reason)
+        stamp = path.header.stamp
+        echo = (('request_stamp', stamp_text(stamp.sec, stamp.nanosec)),
+                ('request_frame', path.header.frame_id))
+        self._serve(result, header, t0, Report(result, header, 'waypoints', echo))
+
+    def _start(self, header: Header, stamp) -> int:
+        """Stamp ``header`` with t0, the request's ``stamp`` unless 0, else now; return t0."""
+        t0 = start_time(stamp.sec, stamp.nanosec, self.get_clock().now().nanoseconds)
+        header.stamp.sec, header.stamp.nanosec = divmod(t0, NS_PER_S)
+        return t0
+
+    def _request(self, **fields: Any) -> PlanRequest:
+        """Make the PlanRequest of ``fields`` with the node's parameters."""
+        values = self._values
+        return PlanRequest(
+            parameterization=values['parameterization'], combination=values['combination'],
+            transition=values['transition'], samples=values['samples'], norm=values['norm'],
+            timing=values['timing'], duration=values['duration'],
+            max_angular_velocity=values['max_angular_velocity'],
+            max_angular_acceleration=values['max_angular_acceleration'],
+            lock_tolerance=values['lock_tolerance'], **fields)
+
+    def _serve(self, result: Plan, header: Header, t0: int,
+               report: Report) -> List[PoseStamped]:
+        """
+        Take a planned (or refused) request: fill the samples, log, queue the topics.
+
+        Returns the samples (empty when refused); the topics follow from the guard condition.
+        """
+        poses: List[PoseStamped] = []
         if result.ok:
             # A new plan preempts the running stream (a refused request leaves it running);
             # its samples are refilled once the stream's thread has ended.
             self._stop_stream()
-            # tau_i = t_i T: the timing's samples are uniform in time too.
-            secs, nanosecs = stamps(t0, result.t, result.duration)
-            response.plan.poses = fill_poses(self._poses, result, header.frame_id, secs,
-                                             nanosecs)
+            # t0 + tau_i: the plan's own times, also where segments are timed one by one.
+            secs, nanosecs = stamps(t0, result.tau)
+            poses = fill_poses(self._poses, result, header.frame_id, secs, nanosecs)
+            values = self._values
             self._fresh = Answer(result, header, values['stream'], values['joint_name'])
         if result.level == 'ERROR':
-            self.get_logger().error(f'interpolate refused: {result.message}')
+            self.get_logger().error(f'{report.name} refused: {result.message}')
         elif result.level == 'WARN':
-            self.get_logger().warning(f'interpolate: {result.message}')
-        self._reports.append((result, header))
+            self.get_logger().warning(f'{report.name}: {result.message}')
+        self._reports.append(report)
         self._publish_guard.trigger()
+        return poses
 
     def _publish_topics(self) -> None:
         while self._reports:
-            self._report.publish(report_message(f'{self.get_name()}: interpolate',
-                                                *self._reports.popleft()))
+            report = self._reports.popleft()
+            self._report.publish(report_message(f'{self.get_name()}: {report.name}',
+                                                report.plan, report.header, report.values))
         if self._fresh is None:
             return
         answer, self._fresh = self._fresh, None
@@ -298,7 +374,7 @@ class Interpolator(Node):
             for index in range(len(self._poses)):
                 self._publish_sample(index)
         else:
-            self._stream = Stream(Schedule(answer.plan.t, answer.plan.duration),
+            self._stream = Stream(Schedule(answer.plan.tau),
                                   self.get_clock(), self._publish_sample, self.context)
 
     def _publish_sample(self, index: int) -> None:

@@ -10,10 +10,11 @@ from dataclasses import dataclass
 import math
 from typing import Any, Optional, Tuple, Union
 
-from ..comparison.candidates import MAX_SAMPLES, PARAMETERIZATIONS
+from ..comparison.candidates import MAX_SAMPLES
 from ..comparison.near_lock import LOCK_TOLERANCE, MAX_LOCK_TOLERANCE
 from ..paths.lines import COMBINATIONS, TRANSITIONS
 from ..paths.metrics import NORMS
+from ..planner import PLAN_PARAMETERIZATIONS
 from ..trajectory.timing import MAX_DURATION, PROFILES
 
 #: How the node publishes ``~/orientation``: one message every duration / (N - 1), all at
@@ -46,8 +47,9 @@ PARAMETERS = (
     ParameterSpec(
         'parameterization', 'geodesic',
         'The path in which the orientation is interpolated: a straight line in one of the 12'
-        ' Euler/RPY sequences, the geodesic, a line of rotation vectors or of quaternions.',
-        choices=PARAMETERIZATIONS),
+        ' Euler/RPY sequences, the geodesic, a line of rotation vectors or of quaternions'
+        ' (through waypoints: one per segment), or the C2 spline through the orientations.',
+        choices=PLAN_PARAMETERIZATIONS),
     ParameterSpec(
         'combination', 'best',
         'Euler sequences: short (S) or long (L) way for each of the three angles, or the'

@@ -1,10 +1,10 @@
 """
-What the node adds to a plan besides messages: its frame, its stamps and the stream schedule.
+What the node adds to a plan besides messages: frames, stamps, knot times, the stream schedule.
 
 ROS-free, so the rules are tested without rclpy; times are integer nanoseconds.
 """
 
-from typing import List, Optional, Tuple
+from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -27,6 +27,47 @@ def resolve_frame(start: str, goal: str, default: str) -> Tuple[str, Optional[st
     return start or goal or default, None
 
 
+def resolve_path_frame(path: str, poses: Sequence[str], default: str
+                       ) -> Tuple[str, Optional[str]]:
+    """
+    Return the frame of a ~/waypoints Path and None, or ``('', reason)`` if frames differ.
+
+    The frame is the Path header's, else that of its poses, else ``default``; every pose
+    whose frame is set must name that frame.
+    """
+    frame, owner = path, 'Path'
+    for index, pose in enumerate(poses):
+        if pose and frame and pose != frame:
+            return '', f'pose {index} frame {pose!r} and {owner} frame {frame!r} differ'
+        if pose and not frame:
+            frame, owner = pose, f'pose {index}'
+    return frame or default, None
+
+
+def pose_times(stamps_ns: Sequence[int]) -> Tuple[Tuple[float, ...], Optional[str]]:
+    """
+    Return the knot times (s) that the poses' stamps give and None, or ``((), reason)``.
+
+    Only if every stamp is set (nonzero) are they the knot times, relative to the first;
+    they must then be strictly increasing.  Otherwise ``()``: the planner spaces the knots
+    over the duration.
+    """
+    if not stamps_ns or not all(stamps_ns):
+        return (), None
+    for index in range(1, len(stamps_ns)):
+        later, earlier = stamps_ns[index], stamps_ns[index - 1]
+        if later <= earlier:
+            return (), (f'pose stamps must be strictly increasing when all are set; pose'
+                        f' {index} at {stamp_text(*divmod(later, NS_PER_S))} is not after'
+                        f' pose {index - 1} at {stamp_text(*divmod(earlier, NS_PER_S))}')
+    return tuple((ns - stamps_ns[0]) / NS_PER_S for ns in stamps_ns), None
+
+
+def stamp_text(sec: int, nanosec: int) -> str:
+    """Write a stamp as the report echoes it: ``sec.nanosec``, nanosec in 9 digits."""
+    return f'{sec}.{nanosec:09d}'
+
+
 def refusal(reason: str) -> Plan:
     """Refuse with ``reason``, as the planner does: level ERROR, no samples."""
     return Plan(level='ERROR', message=reason, report=(('error', reason),))
@@ -37,23 +78,29 @@ def start_time(sec: int, nanosec: int, now_ns: int) -> int:
     return sec * NS_PER_S + nanosec or now_ns
 
 
-def stamps(t0_ns: int, t: np.ndarray, duration: float) -> Tuple[List[int], List[int]]:
-    """Return the stamps t0 + t_i * duration as two lists of ints: seconds, nanoseconds."""
-    ns = t0_ns + np.round(np.asarray(t, dtype=np.float64) * (duration * NS_PER_S)).astype(
+def stamps(t0_ns: int, tau: np.ndarray, scale: float = 1.0) -> Tuple[List[int], List[int]]:
+    """
+    Return the stamps t0 + tau_i * scale as two lists of ints: seconds, nanoseconds.
+
+    The node passes a plan's own sample times ``Plan.tau`` (s), scale 1; a grid t_i in
+    [0, 1] with scale T gives the uniform stamps t0 + t_i T.
+    """
+    ns = t0_ns + np.round(np.asarray(tau, dtype=np.float64) * (scale * NS_PER_S)).astype(
         np.int64)
     return (ns // NS_PER_S).tolist(), (ns % NS_PER_S).tolist()
 
 
 class Schedule:
     """
-    Which samples of a realtime stream are due: sample i at t_i * duration after the start.
+    Which samples of a realtime stream are due: sample i at tau_i * scale after the start.
 
-    :meth:`due` hands out each index once, in order; :meth:`until_next` says how long to
-    wait for the next one.
+    The node passes the plan's own sample times ``Plan.tau`` (s), scale 1, so a plan whose
+    segments are timed one by one streams at its own times.  :meth:`due` hands out each index
+    once, in order; :meth:`until_next` says how long to wait for the next one.
     """
 
-    def __init__(self, t: np.ndarray, duration: float) -> None:
-        self._offsets = np.asarray(t, dtype=np.float64) * duration
+    def __init__(self, tau: np.ndarray, scale: float = 1.0) -> None:
+        self._offsets = np.asarray(tau, dtype=np.float64) * scale
         self._next = 0
 
     def due(self, elapsed: float) -> range:

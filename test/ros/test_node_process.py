@@ -29,6 +29,8 @@ from rclpy.node import Node  # noqa: E402
 from std_msgs.msg import Float64MultiArray  # noqa: E402
 from test_node import (Harness, LATCHED, quaternion, report_values, request,  # noqa: E402
                        same_rotation, stamp_ns, THESIS_GOAL, THESIS_START, zyz_degrees)
+from test_node_waypoints import (check_every_topic, expected_plan, path_message,  # noqa: E402
+                                 Topics)
 
 ROOT = Path(__file__).resolve().parents[2]
 #: Node processes per signal in test_signal_ends_the_node_cleanly.
@@ -148,6 +150,23 @@ def test_thesis_request_and_every_topic_reach_another_process(start_node):
     assert (values['combination'], values['transition']) == ('SSS', '1A1B')
     assert round(float(values['total']), 4) == 17.4897  # thesis Table 5.1, our reproduction
     assert sum(distances[-1].data) == pytest.approx(float(values['total']), rel=1e-12)
+
+
+def test_waypoints_path_from_another_process_is_published_on_every_topic(start_node):
+    ros = start_node('-p', 'parameterization:=ZYZ', '-p', 'samples:=50', '-p',
+                     'stream:=realtime')
+    topics = Topics(ros)
+    ros.spin_for(SETTLE)  # the node's writers match this process's readers too
+    # Knot times from the poses' stamps, 0.5 s in all; the Path's stamp and frame: t0, frame.
+    stamps = [1000 * 10**9 + round(x * 10**9) for x in (0.0, 0.1, 0.15, 0.3, 0.5)]
+    topics.publish(path_message(frame='odom', stamp=(60, 7), pose_stamps=stamps))
+    expected = expected_plan(parameterization='ZYZ', samples=50,
+                             times=[(ns - stamps[0]) / 10**9 for ns in stamps])
+    assert expected.level == 'OK' and expected.knots[-1] == pytest.approx(0.5)
+    check_every_topic(topics, expected, 60 * 10**9 + 7, 'odom')
+    values = report_values(topics.reports[-1])
+    assert (values['request_stamp'], values['request_frame']) == ('60.000000007', 'odom')
+    assert values['waypoints'] == '5'
 
 
 def test_params_file_and_overrides(start_node, tmp_path):

@@ -8,7 +8,7 @@ import pytest
 from so3_interp.comparison.candidates import MAX_SAMPLES, PARAMETERIZATIONS
 from so3_interp.paths.lines import COMBINATIONS, TRANSITIONS
 from so3_interp.paths.metrics import NORMS
-from so3_interp.planner import PlanRequest
+from so3_interp.planner import PLAN_PARAMETERIZATIONS, PlanRequest
 from so3_interp.ros.params import (canonical, constraints, MAX_DURATION, PARAMETERS, STREAMS,
                                    validate)
 
@@ -24,7 +24,8 @@ def test_the_issue_lists_every_parameter():
 
 
 def test_choices_come_from_the_core():
-    assert SPECS['parameterization'].choices == PARAMETERIZATIONS
+    assert SPECS['parameterization'].choices == PLAN_PARAMETERIZATIONS
+    assert PLAN_PARAMETERIZATIONS == PARAMETERIZATIONS + ('spline',)
     assert len(PARAMETERIZATIONS) == 15
     assert SPECS['combination'].choices == COMBINATIONS + ('best',)
     assert SPECS['transition'].choices == TRANSITIONS + ('best',)
@@ -102,6 +103,7 @@ def test_canonical_leaves_everything_else_alone(name, value):
 
 @pytest.mark.parametrize('name, value', [
     ('parameterization', 'ZYZ'), ('parameterization', 'rotation_vector'),
+    ('parameterization', 'spline'),
     ('combination', 'LSL'), ('transition', '2A1B'), ('norm', 'inf'), ('norm', 'angle'),
     ('stream', 'off'), ('samples', 2), ('samples', MAX_SAMPLES), ('duration', 1e-6),
     ('duration', MAX_DURATION), ('frame_id', 'odom'), ('frame_id', 'robot/base_link'),

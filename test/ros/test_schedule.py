@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from so3_interp.ros.schedule import (MIN_TICK, NS_PER_S, refusal, resolve_frame, Schedule, stamps,
+from so3_interp.ros.schedule import (MIN_TICK, NS_PER_S, pose_times, refusal, resolve_frame,
+                                     resolve_path_frame, Schedule, stamp_text, stamps,
                                      start_time)
 
 
@@ -72,3 +73,48 @@ def test_schedule_waits_are_never_shorter_than_min_tick():
     slow = Schedule(np.linspace(0.0, 1.0, 2), 3.0)
     assert list(slow.due(0.0)) == [0] and slow.until_next(0.0) == 3.0
     assert list(slow.due(3.0)) == [1] and slow.done and slow.until_next(3.0) == MIN_TICK
+
+
+def test_stamps_and_schedule_follow_a_plans_own_times():
+    # Plan.tau of segments timed one by one: not uniform, so not t_i * T.
+    tau = np.array([0.0, 0.25, 0.5, 1.5, 2.0])
+    secs, nanosecs = stamps(10 * NS_PER_S, tau)
+    assert [s * NS_PER_S + n for s, n in zip(secs, nanosecs)] == \
+        [10 * NS_PER_S + round(x * NS_PER_S) for x in tau]
+    schedule = Schedule(tau)
+    assert list(schedule.due(0.6)) == [0, 1, 2]
+    assert schedule.until_next(0.6) == pytest.approx(0.9)
+    assert list(schedule.due(1.5)) == [3] and not schedule.done
+    assert list(schedule.due(2.0)) == [4] and schedule.done
+
+
+@pytest.mark.parametrize('path, poses, frame', [
+    ('', ['', ''], 'map'), ('odom', ['', 'odom', ''], 'odom'), ('', ['', 'odom', 'odom'], 'odom'),
+])
+def test_path_frame_is_the_headers_else_the_poses_else_the_default(path, poses, frame):
+    assert resolve_path_frame(path, poses, 'map') == (frame, None)
+
+
+@pytest.mark.parametrize('path, poses, reason', [
+    ('odom', ['', 'map'], "pose 1 frame 'map' and Path frame 'odom' differ"),
+    ('', ['odom', '', 'map'], "pose 2 frame 'map' and pose 0 frame 'odom' differ"),
+])
+def test_pose_frames_that_differ_are_refused(path, poses, reason):
+    assert resolve_path_frame(path, poses, 'map') == ('', reason)
+
+
+def test_pose_stamps_are_knot_times_only_when_all_are_set_and_increasing():
+    assert pose_times([]) == ((), None)
+    assert pose_times([0, 0, 0]) == ((), None)
+    assert pose_times([5 * NS_PER_S, 0, 7 * NS_PER_S]) == ((), None)  # not all set
+    assert pose_times([10 * NS_PER_S, 10 * NS_PER_S + NS_PER_S // 2, 13 * NS_PER_S]) == \
+        ((0.0, 0.5, 3.0), None)
+    times, reason = pose_times([3 * NS_PER_S, 5 * NS_PER_S, 5 * NS_PER_S])
+    assert times == () and reason == ('pose stamps must be strictly increasing when all are'
+                                      ' set; pose 2 at 5.000000000 is not after pose 1 at'
+                                      ' 5.000000000')
+
+
+def test_stamp_text_is_seconds_dot_nine_digits():
+    assert stamp_text(100, 5) == '100.000000005'
+    assert stamp_text(0, 0) == '0.000000000'
