@@ -16,7 +16,7 @@ them a request is the two-orientation plan it always was.
 from dataclasses import dataclass, field
 from functools import partial
 import math
-from typing import Optional, Sequence, Tuple
+from typing import Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -186,15 +186,20 @@ def _plan(request: PlanRequest) -> Plan:
     report = _report(request, comparison, candidate, deviation, timed, warnings)
     level = 'WARN' if warnings else 'OK'
     message = '; '.join(warnings) or f'{samples} samples, total {candidate.total:.6g}'
-    return Plan(level, message, t, quaternions, along, angles, candidate.distances,
-                report, comparison, tau=timed.tau, angular_velocity=timed.angular_velocity,
+    return _served(timed, delta, level=level, message=message, t=t, quaternions=quaternions,
+                   positions=along, angles=angles, distances=candidate.distances,
+                   report=report, comparison=comparison, knots=np.array([0.0, timed.duration]))
+
+
+def _served(timed: Union[Timed, Through], delta: np.ndarray, **fields) -> Plan:
+    """Build a served Plan: ``fields`` and the times and rates of ``timed``."""
+    return Plan(tau=timed.tau, angular_velocity=timed.angular_velocity,
                 angular_acceleration=timed.angular_acceleration,
                 linear_velocity=timed.speed[:, None] * delta,
                 linear_acceleration=timed.acceleration[:, None] * delta,
                 duration=timed.duration, s=timed.s,
                 peak_angular_velocity=timed.peak_angular_velocity,
-                peak_angular_acceleration=timed.peak_angular_acceleration,
-                knots=np.array([0.0, timed.duration]))
+                peak_angular_acceleration=timed.peak_angular_acceleration, **fields)
 
 
 def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, duration: float,
@@ -239,17 +244,11 @@ def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, d
     total = float(np.sum(distances)) if piecewise is None else piecewise.total
     message = '; '.join(warnings) or (f'{samples} samples through {len(quats)} waypoints,'
                                       f' total {total:.6g}')
-    return Plan('WARN' if warnings else 'OK', message, grid.tau / knots[-1],
-                same_hemisphere(quaternions), positions[grid.segment] + through.s[:, None] * delta,
-                through.angles, distances, report, None, tau=through.tau,
-                angular_velocity=through.angular_velocity,
-                angular_acceleration=through.angular_acceleration,
-                linear_velocity=through.speed[:, None] * delta,
-                linear_acceleration=through.acceleration[:, None] * delta,
-                duration=through.duration, s=through.s,
-                peak_angular_velocity=through.peak_angular_velocity,
-                peak_angular_acceleration=through.peak_angular_acceleration,
-                knots=through.knots, piecewise=piecewise)
+    return _served(through, delta, level='WARN' if warnings else 'OK', message=message,
+                   t=grid.tau / knots[-1], quaternions=same_hemisphere(quaternions),
+                   positions=positions[grid.segment] + through.s[:, None] * delta,
+                   angles=through.angles, distances=distances, report=report,
+                   knots=through.knots, piecewise=piecewise)
 
 
 def _waypoint_positions(request: PlanRequest, ends: list, knots: np.ndarray) -> np.ndarray:
