@@ -159,6 +159,9 @@ def _orientations(args: argparse.Namespace, sequence: Optional[str], why: str):
         _warn(warning)
     if args.times is not None:
         times = knot_times(args.times, '--times', len(matrices))
+    if times is not None and args.duration is not None:
+        raise ValueError(f'--duration {args.duration:g} is not for knot times (--times or'
+                         ' the time column of --waypoints): they give the duration')
     if _through(args) and args.samples < len(matrices):
         raise ValueError(f'--samples must be at least {len(matrices)} through'
                          f' {len(matrices)} orientations (an interval per segment), got'
@@ -206,16 +209,10 @@ def run_compare_through(args: argparse.Namespace, samples: int) -> str:
     """Plan every parameterization through the waypoints; return its table or JSON."""
     timing = 'linear' if args.timing is None else args.timing
     limits = _timing(args, timing, spline=False)
-    if args.times is not None and args.duration is not None:
-        raise ValueError(f'--duration {args.duration:g} is not for --times'
-                         f' {shown(args.times)}: the knot times give the duration')
     duration = _duration(args)
     _prepare_plot(args)
     matrices, times = _orientations(args, args.sequence, 'name their sequence with --sequence')
     tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
-    if times is not None and args.duration is not None:
-        raise ValueError(f'--duration {args.duration:g} is not for the time column of'
-                         f' --waypoints {args.waypoints!r}: the knot times give the duration')
     results = {}
     for name in THROUGH_ROWS:
         # The spline keeps its knot times: linear, stretched as a whole by a limit.
@@ -282,9 +279,6 @@ def run_path(args: argparse.Namespace) -> str:
            f' --parameterization {args.parameterization} has none of its own')
     matrices, times = _orientations(args, sequence, why)
     tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
-    if times is not None and args.duration is not None:
-        raise ValueError(f'--duration {args.duration:g} is not for knot times (--times or'
-                         ' the time column of --waypoints): they give the duration')
     result = plan(_request(args, matrices, times, args.parameterization, samples, duration,
                            limits, tolerance, combination=args.combination,
                            transition=args.transition, timing=args.timing))
