@@ -78,29 +78,28 @@ def start_time(sec: int, nanosec: int, now_ns: int) -> int:
     return sec * NS_PER_S + nanosec or now_ns
 
 
-def stamps(t0_ns: int, tau: np.ndarray, scale: float = 1.0) -> Tuple[List[int], List[int]]:
+def stamps(t0_ns: int, tau: np.ndarray) -> Tuple[List[int], List[int]]:
     """
-    Return the stamps t0 + tau_i * scale as two lists of ints: seconds, nanoseconds.
+    Return the stamps t0 + tau_i as two lists of ints: seconds, nanoseconds.
 
-    The node passes a plan's own sample times ``Plan.tau`` (s), scale 1; a grid t_i in
-    [0, 1] with scale T gives the uniform stamps t0 + t_i T.
+    ``tau`` are a plan's own sample times (s), ``Plan.tau``: uniform for two orientations,
+    segment by segment through waypoints.
     """
-    ns = t0_ns + np.round(np.asarray(tau, dtype=np.float64) * (scale * NS_PER_S)).astype(
-        np.int64)
+    ns = t0_ns + np.round(np.asarray(tau, dtype=np.float64) * NS_PER_S).astype(np.int64)
     return (ns // NS_PER_S).tolist(), (ns % NS_PER_S).tolist()
 
 
 class Schedule:
     """
-    Which samples of a realtime stream are due: sample i at tau_i * scale after the start.
+    Which samples of a realtime stream are due: sample i at tau_i after the start.
 
-    The node passes the plan's own sample times ``Plan.tau`` (s), scale 1, so a plan whose
-    segments are timed one by one streams at its own times.  :meth:`due` hands out each index
+    ``tau`` are the plan's own sample times (s), ``Plan.tau``, so a plan whose segments are
+    timed one by one streams at its own times.  :meth:`due` hands out each index
     once, in order; :meth:`until_next` says how long to wait for the next one.
     """
 
-    def __init__(self, tau: np.ndarray, scale: float = 1.0) -> None:
-        self._offsets = np.asarray(tau, dtype=np.float64) * scale
+    def __init__(self, tau: np.ndarray) -> None:
+        self._offsets = np.asarray(tau, dtype=np.float64)
         self._next = 0
 
     def due(self, elapsed: float) -> range:

@@ -33,9 +33,9 @@ def test_start_time_is_the_request_stamp_unless_zero():
     assert start_time(0, 1, 123) == 1
 
 
-def test_stamps_are_t0_plus_t_times_duration():
+def test_stamps_are_t0_plus_tau():
     t0 = 1_700_000_000 * NS_PER_S + 999_999_999
-    secs, nanosecs = stamps(t0, np.linspace(0.0, 1.0, 5), 2.0)
+    secs, nanosecs = stamps(t0, np.linspace(0.0, 2.0, 5))
     assert all(isinstance(x, int) for x in secs + nanosecs)
     total = [s * NS_PER_S + n for s, n in zip(secs, nanosecs)]
     assert total == [t0 + k * NS_PER_S // 2 for k in range(5)]
@@ -44,12 +44,12 @@ def test_stamps_are_t0_plus_t_times_duration():
 
 
 def test_stamps_of_a_long_stream_stay_exact():
-    secs, nanosecs = stamps(0, np.linspace(0.0, 1.0, 100_000), 86400.0)
+    secs, nanosecs = stamps(0, np.linspace(0.0, 86400.0, 100_000))
     assert (secs[-1], nanosecs[-1]) == (86400, 0)
 
 
 def test_schedule_hands_out_each_sample_once_on_time():
-    schedule = Schedule(np.linspace(0.0, 1.0, 11), 1.0)
+    schedule = Schedule(np.linspace(0.0, 1.0, 11))
     assert list(schedule.due(0.0)) == [0]
     assert schedule.until_next(0.0) == pytest.approx(0.1)
     assert list(schedule.due(0.05)) == []
@@ -66,11 +66,11 @@ def test_schedule_hands_out_each_sample_once_on_time():
 
 
 def test_schedule_waits_are_never_shorter_than_min_tick():
-    schedule = Schedule(np.linspace(0.0, 1.0, 100_000), 1.0)
+    schedule = Schedule(np.linspace(0.0, 1.0, 100_000))
     assert list(schedule.due(0.0)) == [0]
     assert schedule.until_next(0.0) == MIN_TICK  # the next sample is 1e-5 s away
     assert len(schedule.due(0.5)) == 49_999  # one wake-up catches up with every due sample
-    slow = Schedule(np.linspace(0.0, 1.0, 2), 3.0)
+    slow = Schedule(np.linspace(0.0, 3.0, 2))
     assert list(slow.due(0.0)) == [0] and slow.until_next(0.0) == 3.0
     assert list(slow.due(3.0)) == [1] and slow.done and slow.until_next(3.0) == MIN_TICK
 
