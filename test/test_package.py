@@ -18,6 +18,7 @@ INSTALLED = (
     f'share/ament_index/resource_index/packages/{NAME}',
     f'share/{NAME}/package.xml',
     f'share/{NAME}/config/{NAME}.yaml',
+    f'share/{NAME}/config/profiles.yaml',
 )
 
 

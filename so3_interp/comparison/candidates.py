@@ -56,7 +56,7 @@ class Candidate:
     distances: np.ndarray  # d(t_i), shape (N,)
     length: float  # length of the sampled path along SO(3), radians
 
-    @property
+    @cached_property  # read for every candidate by select(), the report and the table
     def total(self) -> float:
         """D = sum of d(t_i) (thesis 3.47)."""
         return float(np.sum(self.distances))

@@ -13,7 +13,7 @@ import signal
 import subprocess
 import sysconfig
 import time
-from typing import List, Tuple
+from typing import List, Optional, Tuple
 
 import numpy as np
 import pytest
@@ -25,12 +25,16 @@ rclpy = pytest.importorskip(
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402, I100
 from geometry_msgs.msg import PoseArray, QuaternionStamped  # noqa: E402
 from nav_msgs.srv import GetPlan  # noqa: E402
+from rcl_interfaces.srv import GetParameters  # noqa: E402
 from rclpy.node import Node  # noqa: E402
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from so3_interp.planner import plan, PlanRequest  # noqa: E402
 from std_msgs.msg import Float64MultiArray  # noqa: E402
 from test_node import (Harness, LATCHED, quaternion, report_values, request,  # noqa: E402
                        same_rotation, stamp_ns, THESIS_GOAL, THESIS_START, zyz_degrees)
 from test_node_waypoints import (check_every_topic, expected_plan, path_message,  # noqa: E402
                                  Topics)
+from trajectory_msgs.msg import MultiDOFJointTrajectory  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 #: Node processes per signal in test_signal_ends_the_node_cleanly.
@@ -273,3 +277,234 @@ def test_signal_ends_the_node_cleanly(context, signum):
             if process.poll() is None:
                 process.kill()
                 process.communicate()
+
+
+# --- profiles, across processes ----------------------------------------------------------
+
+#: ~/report with room for every answer of a test (LATCHED keeps one).
+REPORTS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: The most samples a request may ask for: planned and filled, a few seconds' work.
+LARGE = 100_000
+
+
+def profile_client(ros: Client, profile: str, node: Optional[Node] = None):
+    """Return a client of ``~/<profile>/interpolate`` on ``node`` (the harness's), connected."""
+    client = (node or ros.client).create_client(GetPlan, ros.topic(f'{profile}/interpolate'))
+    assert client.wait_for_service(timeout_sec=30.0), f'no ~/{profile}/interpolate'
+    return client
+
+
+def first_answer(ros: Client, client, message):
+    """Call a new ``client`` of the node, again if the answer was lost (see Client.call)."""
+    ros.spin_for(SETTLE)
+    future = client.call_async(message)
+    if not ros.spin_until(future.done, timeout=FIRST_ANSWER):
+        future = client.call_async(message)
+        assert ros.spin_until(future.done, timeout=30.0), 'the node did not answer'
+    return future.result()
+
+
+def orientations(response: GetPlan.Response) -> np.ndarray:
+    return np.array([quaternion(p.pose.orientation) for p in response.plan.poses])
+
+
+def reported(reports: list, stamp: int) -> list:
+    """Return the reports of the answer stamped ``stamp`` (ns)."""
+    return [report for report in reports if stamp_ns(report.header) == stamp]
+
+
+def test_two_clients_calling_two_profiles_at_once_get_their_own_answers(start_node, context):
+    ros = start_node('-p', 'profiles:=[geo, zyz]', '-p', 'zyz.parameterization:=ZYZ', '-p',
+                     'samples:=30', '-p', 'stream:=off')
+    other = Node('so3_interp_other', context=context, namespace=ros.namespace)
+    ros.executor.add_node(other)
+    try:
+        clients = {'geo': profile_client(ros, 'geo'), 'zyz': profile_client(ros, 'zyz', other)}
+        reports = {p: ros.subscribe(DiagnosticArray, f'{p}/report', REPORTS) for p in clients}
+        plain = ros.subscribe(DiagnosticArray, 'report', REPORTS)
+        for client in clients.values():
+            assert len(first_answer(ros, client, request()).plan.poses) == 30
+        parameterizations = {'geo': 'geodesic', 'zyz': 'ZYZ'}
+        for k in range(3):
+            goal = zyz_degrees(70 + 10 * k, 150, 80 - 20 * k)
+            expected = {p: plan(PlanRequest(start=THESIS_START, goal=goal, samples=30,
+                                            parameterization=parameterizations[p]))
+                        for p in clients}
+            assert not np.allclose(expected['geo'].quaternions, expected['zyz'].quaternions)
+            # Both requests are out before either answer is read.
+            futures = {p: client.call_async(request(goal=goal, stamp=(k + 1, i)))
+                       for i, (p, client) in enumerate(clients.items())}
+            assert ros.spin_until(lambda: all(f.done() for f in futures.values()))
+            for i, (profile, future) in enumerate(futures.items()):
+                stamp = (k + 1) * 10**9 + i
+                response = future.result()
+                assert stamp_ns(response.plan.header) == stamp
+                np.testing.assert_allclose(orientations(response), expected[profile].quaternions,
+                                           rtol=0, atol=1e-12)
+                assert ros.spin_until(lambda: reported(reports[profile], stamp)), profile
+                report, = reported(reports[profile], stamp)
+                assert report.status[0].name == f'so3_interp: {profile}/interpolate'
+                assert report_values(report) == dict(expected[profile].report)
+        assert plain == [], 'a profile answer was reported on ~/report'
+    finally:
+        ros.executor.remove_node(other)
+        other.destroy_node()
+
+
+def test_a_large_plan_holds_up_neither_another_profile_nor_the_parameter_services(
+        start_node, context):
+    ros = start_node('-p', 'profiles:=[big, small]', '-p', 'stream:=off', '-p',
+                     f'big.samples:={LARGE}', '-p', 'small.samples:=10', '-p',
+                     'small.parameterization:=ZYZ')
+    big_reports = ros.subscribe(DiagnosticArray, 'big/report', REPORTS)
+    small = profile_client(ros, 'small')
+    parameters = ros.client.create_client(GetParameters, ros.topic('get_parameters'))
+    assert parameters.wait_for_service(timeout_sec=30.0)
+    assert len(first_answer(ros, small, request()).plan.poses) == 10
+    names = ['big.samples', 'small.samples', 'small.parameterization']
+    first_answer(ros, parameters, GetParameters.Request(names=names))
+    # The large plan's client is never spun, so its answer is not read here (reading 100,000
+    # poses takes this process seconds); ~/big/report, sent after it, tells it was answered.
+    sender = Node('so3_interp_large', context=context, namespace=ros.namespace)
+    try:
+        big = profile_client(ros, 'big', sender)
+        ros.spin_for(SETTLE)
+        big.call_async(request(stamp=(1, 0)))
+        ros.spin_for(0.3)  # the node has the request, and works at it for seconds
+        quick = small.call_async(request(stamp=(2, 0)))
+        asked = parameters.call_async(GetParameters.Request(names=names))
+        assert ros.spin_until(lambda: (quick.done() and asked.done()) or big_reports,
+                              timeout=60.0)
+        assert quick.done(), 'the small request waited for the large plan of another profile'
+        assert asked.done(), 'the parameter service waited for the large plan'
+        assert not big_reports, 'the large plan was done before the small request was sent'
+        expected = plan(PlanRequest(start=THESIS_START, goal=THESIS_GOAL, samples=10,
+                                    parameterization='ZYZ'))
+        np.testing.assert_allclose(orientations(quick.result()), expected.quaternions, rtol=0,
+                                   atol=1e-12)
+        values = asked.result().values
+        assert [values[0].integer_value, values[1].integer_value, values[2].string_value] == \
+            [LARGE, 10, 'ZYZ']
+        # And the large plan is answered in full all the same.
+        assert ros.spin_until(lambda: big_reports, timeout=60.0), 'no answer to the large plan'
+        report = big_reports[-1]
+        assert stamp_ns(report.header) == 10**9
+        assert report.status[0].name == 'so3_interp: big/interpolate'
+        assert report_values(report)['samples'] == str(LARGE)
+    finally:
+        sender.destroy_node()
+
+
+@pytest.mark.parametrize('busy', ['large request', 'large trajectory', 'realtime stream'])
+@pytest.mark.parametrize('signum', [signal.SIGINT, signal.SIGTERM])
+def test_signal_during_a_large_request_or_a_stream_ends_the_node_cleanly(
+        context, signum, busy):
+    namespace = f'/proc_busy_{os.getpid()}_{int(signum)}_{busy.replace(" ", "_")}'
+    process = run_node(namespace, '-p', 'profiles:=[big, live]', '-p', 'stream:=off', '-p',
+                       f'big.samples:={LARGE}', '-p', 'live.samples:=1000', '-p',
+                       'live.duration:=20.0', '-p', 'live.stream:=realtime')
+    ros = Client(context, namespace)
+    sender = Node('so3_interp_large', context=context, namespace=namespace)
+    try:
+        ros.connect()
+        profile = 'live' if busy == 'realtime stream' else 'big'
+        reports = ros.subscribe(DiagnosticArray, f'{profile}/report', REPORTS)
+        stream = ros.subscribe(QuaternionStamped, 'live/orientation')
+        client = profile_client(ros, profile)
+        if busy == 'large request':
+            ros.spin_for(SETTLE)
+            future = client.call_async(request())
+            ros.spin_for(0.3)  # planned (0.1 s); filling 100,000 poses takes a second or two
+            assert not future.done() and not reports
+        elif busy == 'large trajectory':
+            # The report goes out right after the response, before ~/trajectory, whose
+            # 100,000 points take seconds to fill: the signal comes while they are filled.
+            # The request's client is never spun (reading the answer would take seconds here).
+            trajectories = ros.subscribe(MultiDOFJointTrajectory, 'big/trajectory', LATCHED)
+            ros.spin_for(SETTLE)
+            profile_client(ros, profile, sender).call_async(request())
+            assert ros.spin_until(lambda: reports, timeout=60.0), 'the large plan was not sent'
+        else:
+            assert len(first_answer(ros, client, request()).plan.poses) == 1000
+            assert ros.spin_until(lambda: len(stream) >= 5, timeout=10.0)
+        sent = time.monotonic()
+        process.send_signal(signum)
+        process.wait(timeout=20.0)
+        took = time.monotonic() - sent
+        out, err = finish(process)
+        assert process.returncode == 0, err
+        assert 'Traceback' not in out + err, err
+        assert took <= EXIT_WITHIN, f'{signum.name} during a {busy}: exit took {took:.2f} s'
+        ros.spin_for(0.2)
+        if busy == 'large request':
+            # Abandoned: no answer, or an empty one sent as the node went down; no report.
+            assert not future.done() or future.result().plan.poses == [], 'answered in full'
+            assert not reports, 'the abandoned request was reported'
+        elif busy == 'large trajectory':
+            assert not trajectories, 'the trajectory was published in full, not cut short'
+        else:
+            assert 5 <= len(stream) < 1000, 'the stream did not run or did not stop'
+    finally:
+        sender.destroy_node()
+        ros.close()
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+
+
+@pytest.mark.parametrize('overrides, named', [
+    (['profiles:=[1a]'], ['profiles', "'1a'"]),
+    (['profiles:=[geo, geo]'], ['profiles', "'geo'"]),
+    (['profiles:=[qos_overrides]'], ['profiles', "'qos_overrides'"]),
+    (['profiles:=[1, 2]'], ['profiles']),
+    (['profiles:=[geo]', 'geo.samples:=1'], ['geo.samples']),
+], ids=['leading digit', 'twice', 'reserved', 'integers', 'profile samples'])
+def test_invalid_profiles_end_the_node_with_one_fatal_line(overrides, named):
+    arguments = [word for override in overrides for word in ('-p', override)]
+    process = run_node(f'/proc_bad_profiles_{os.getpid()}', *arguments)
+    out, err = finish(process)
+    assert process.returncode == 1, out + err
+    fatal = [line for line in err.splitlines() if 'FATAL' in line]
+    assert len(fatal) == 1 and all(word in fatal[0] for word in named), err
+    assert 'Traceback' not in out + err and 'serving' not in out + err
+
+
+def test_params_file_with_profiles(start_node, tmp_path):
+    mine = tmp_path / 'profiles.yaml'
+    mine.write_text('/**/so3_interp:\n'
+                    '  ros__parameters:\n'
+                    '    samples: 20\n'
+                    '    stream: burst\n'
+                    '    profiles: [geo, zyz]\n'
+                    '    zyz:\n'
+                    '      parameterization: ZYZ\n'
+                    '      samples: 12\n'
+                    '      stream: off  # unquoted: YAML false, taken as meant\n'
+                    '      frame_id: odom\n')
+    ros = start_node('--params-file', str(mine), '-p', 'zyz.samples:=13')
+    streams = {p: ros.subscribe(QuaternionStamped, f'{p}/orientation') for p in ('geo', 'zyz')}
+    reports = ros.subscribe(DiagnosticArray, 'zyz/report', REPORTS)
+    clients = {p: profile_client(ros, p) for p in ('geo', 'zyz')}
+    geo = first_answer(ros, clients['geo'], request(stamp=(5, 0)))
+    zyz = first_answer(ros, clients['zyz'], request(stamp=(6, 0)))
+    # geo: the node's values from the file; zyz: its own, and -p beats the file.
+    np.testing.assert_allclose(orientations(geo), plan(PlanRequest(
+        start=THESIS_START, goal=THESIS_GOAL, samples=20)).quaternions, rtol=0, atol=1e-12)
+    expected = plan(PlanRequest(start=THESIS_START, goal=THESIS_GOAL, samples=13,
+                                parameterization='ZYZ'))
+    np.testing.assert_allclose(orientations(zyz), expected.quaternions, rtol=0, atol=1e-12)
+    assert (geo.plan.header.frame_id, zyz.plan.header.frame_id) == ('map', 'odom')
+    assert ros.spin_until(lambda: len(streams['geo']) == 20 and reported(reports, 6 * 10**9))
+    ros.spin_for(0.2)
+    assert len(streams['geo']) == 20 and streams['zyz'] == []  # zyz's stream is off
+    report = reported(reports, 6 * 10**9)[-1]  # asked twice if the first answer was lost
+    assert report.status[0].name == 'so3_interp: zyz/interpolate'
+    assert report_values(report) == dict(expected.report)
+    parameters = ros.client.create_client(GetParameters, ros.topic('get_parameters'))
+    assert parameters.wait_for_service(timeout_sec=30.0)
+    values = first_answer(ros, parameters, GetParameters.Request(
+        names=['profiles', 'zyz.stream', 'geo.stream', 'geo.samples'])).values
+    got = (list(values[0].string_array_value), values[1].string_value, values[2].string_value,
+           values[3].integer_value)
+    assert got == (['geo', 'zyz'], 'off', 'burst', 20)

@@ -11,6 +11,7 @@ from so3_interp.paths.metrics import NORMS
 from so3_interp.planner import PLAN_PARAMETERIZATIONS, PlanRequest
 from so3_interp.ros.params import (canonical, constraints, MAX_DURATION, PARAMETERS, STREAMS,
                                    validate)
+from so3_interp.ros.profiles import check_profiles
 
 CONFIG = Path(__file__).resolve().parents[2] / 'config' / 'so3_interp.yaml'
 SPECS = {spec.name: spec for spec in PARAMETERS}
@@ -115,3 +116,21 @@ def test_valid_values_pass(name, value):
 def test_parameters_of_others_are_not_ours_to_reject():
     assert validate('use_sim_time', 'not even a bool') is None
     assert validate('qos_overrides./parameter_events.publisher.depth', 1) is None
+
+
+def test_profiles_example_names_valid_profiles_with_valid_values():
+    yaml = pytest.importorskip('yaml', reason='PyYAML is needed to read the config file')
+    example = CONFIG.with_name('profiles.yaml')
+    parameters = yaml.safe_load(example.read_text())['/**/so3_interp']['ros__parameters']
+    profiles = parameters.pop('profiles')
+    assert profiles == ['geodesic_quintic', 'zyz_best', 'zyx_sss']
+    assert check_profiles(profiles) is None
+    for profile in profiles:
+        values = parameters.pop(profile)
+        assert values and set(values) <= set(SPECS), profile
+        for name, value in values.items():
+            assert validate(name, value) is None, (profile, name, value)
+    # What is left are the node's own parameters, which every profile follows where unset.
+    assert set(parameters) <= set(SPECS)
+    for name, value in parameters.items():
+        assert validate(name, value) is None, (name, value)

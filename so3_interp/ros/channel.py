@@ -1,0 +1,343 @@
+"""
+One channel of the node: a service, a waypoint input and the topics their plans publish.
+
+The plain channel serves ``~/interpolate`` and ``~/waypoints`` and publishes under ``~/``;
+each profile's channel does the same under ``~/<name>/`` with the profile's parameters.  A
+channel's callbacks share one mutually exclusive callback group: its requests are answered one
+at a time, and its topics are published in the order its requests were answered.  Channels
+share nothing else, so on a multi-threaded executor one channel's large plan does not hold up
+another's requests, nor the parameter services.
+"""
+
+from collections import deque
+from dataclasses import dataclass
+from functools import partial
+from typing import Any, Callable, Deque, Dict, List, Optional, Tuple
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseArray, PoseStamped, QuaternionStamped, Vector3Stamped
+from nav_msgs.msg import Path
+from nav_msgs.srv import GetPlan
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.event_handler import PublisherEventCallbacks, QoSPublisherMatchedInfo
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Float64MultiArray, Header
+from trajectory_msgs.msg import MultiDOFJointTrajectory
+
+from .messages import (distance_message, fill_poses, fill_trajectory, orientation_message,
+                       rate_message, report_message, sample_header)
+from .schedule import (NS_PER_S, pose_times, refusal, resolve_frame, resolve_path_frame,
+                       Schedule, stamp_text, stamps, start_time)
+from .stream import Stream
+from ..planner import Plan, plan, PlanRequest
+
+#: ~/path, ~/trajectory and ~/report: a late subscriber (RViz, ros2 topic echo) still gets
+#: the last one.
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: ~/orientation and ~/angular_velocity keep this many messages, enough for a burst of 1000
+#: samples.
+STREAM_DEPTH = 1000
+#: ~/waypoints: every Path is a request, none is dropped while one is planned.
+WAYPOINTS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+#: A channel whose ``samples`` is at most this answers on the executor's own thread: its
+#: slowest plan, from a locked start, takes about 50 ms there.  Larger ones go to the pool.
+INLINE_SAMPLES = 1000
+#: The parameters a plan request takes from the channel's values.
+PLAN_PARAMETERS = ('parameterization', 'combination', 'transition', 'samples', 'norm',
+                   'timing', 'duration', 'max_angular_velocity', 'max_angular_acceleration',
+                   'lock_tolerance')
+
+
+class Cancelled(Exception):
+    """The context was shut down (Ctrl-C, SIGTERM) while a request was being served."""
+
+
+@dataclass
+class Answer:
+    """A served plan and what its topics need: header, stamps, stream mode, joint name."""
+
+    plan: Plan
+    header: Header
+    secs: List[int]
+    nanosecs: List[int]
+    stream: str
+    joint_name: str
+
+
+@dataclass
+class Report:
+    """A ~/report still to be published: the plan, its header, status name and more rows."""
+
+    plan: Plan
+    header: Header
+    name: str  # what asked: interpolate or waypoints, with the profile's name
+    values: Tuple[Tuple[str, str], ...] = ()  # after the plan's rows (the request's echo)
+
+
+class Channel:
+    """
+    The service, waypoint input and topics of the plain node ('') or of one profile.
+
+    ``values()`` returns a snapshot of the channel's parameters, taken once per request.
+    """
+
+    def __init__(self, node: Node, profile: str, values: Callable[[], Dict[str, Any]]) -> None:
+        self._node, self._values = node, values
+        prefix = f'~/{profile}/' if profile else '~/'
+        self._label = f'{profile}/' if profile else ''
+        self.group = MutuallyExclusiveCallbackGroup()
+        # The latest plan's response samples; the guard condition reads them after the
+        # response has gone, and the next request of this channel refills them.
+        self._poses: List[PoseStamped] = []
+        self._trajectory_message = MultiDOFJointTrajectory()
+        self._fresh: Optional[Answer] = None  # served, topics still to publish
+        self._latest: Optional[Answer] = None
+        # Latched topics that nobody subscribed to when the latest plan was served: filled and
+        # published when a subscriber appears.
+        self._unsent: set = set()
+        # Whether the topic's history holds a plan's samples, which a newer plan must replace.
+        self._full = {'path': False, 'trajectory': False}
+        self._reports: Deque[Report] = deque()
+        self._stream: Optional[Stream] = None
+
+        def publisher(msg_type, name: str, qos) -> Any:
+            events = PublisherEventCallbacks(matched=lambda info: self._matched(name, info))
+            return node.create_publisher(msg_type, prefix + name, qos, callback_group=self.group,
+                                         event_callbacks=events)
+
+        self._orientation = node.create_publisher(
+            QuaternionStamped, prefix + 'orientation', STREAM_DEPTH, callback_group=self.group)
+        self._angular_velocity = node.create_publisher(
+            Vector3Stamped, prefix + 'angular_velocity', STREAM_DEPTH, callback_group=self.group)
+        self._path = publisher(PoseArray, 'path', LATCHED)
+        self._trajectory = publisher(MultiDOFJointTrajectory, 'trajectory', LATCHED)
+        self._distance = node.create_publisher(Float64MultiArray, prefix + 'distance', 10,
+                                               callback_group=self.group)
+        self._report = node.create_publisher(DiagnosticArray, prefix + 'report', LATCHED,
+                                             callback_group=self.group)
+        # Triggered by the service callback (run after the response has been sent) and by the
+        # ~/waypoints callback.
+        self._publish_guard = node.create_guard_condition(self._publish_topics,
+                                                          callback_group=self.group)
+        self.service = node.create_service(GetPlan, prefix + 'interpolate', self._interpolate,
+                                           callback_group=self.group)
+        self._waypoints = node.create_subscription(Path, prefix + 'waypoints', self._on_waypoints,
+                                                   WAYPOINTS_QOS, callback_group=self.group)
+
+    def slow(self, entity: Any) -> bool:
+        """Whether ``entity``'s callback may take long: a large plan, or a Path to plan."""
+        return entity is self._waypoints or self._values()['samples'] > INLINE_SAMPLES
+
+    def _check(self) -> None:
+        """Raise :class:`Cancelled` once the context is shut down: the rest is not needed."""
+        if not self._node.context.ok():
+            raise Cancelled()
+
+    def _interpolate(self, request: GetPlan.Request,
+                     response: GetPlan.Response) -> GetPlan.Response:
+        try:
+            self._answer(request, response)
+        except Cancelled:
+            response.plan.poses = []
+        except Exception as error:  # a raising service callback would stop the node
+            self._failed('interpolate', error)
+            response.plan.poses = []
+        return response
+
+    def _failed(self, what: str, error: Exception) -> None:
+        """Log a callback's unexpected error, unless a shutdown cut it short (not an error)."""
+        if self._node.context.ok():
+            self._node.get_logger().error(f'{self._label}{what} failed: {error!r}')
+
+    def _answer(self, request: GetPlan.Request, response: GetPlan.Response) -> None:
+        values = self._values()
+        start, goal = request.start, request.goal
+        header = response.plan.header
+        header.frame_id, reason = resolve_frame(start.header.frame_id, goal.header.frame_id,
+                                                values['frame_id'])
+        t0 = self._start(header, start.header.stamp)
+        if reason is None:
+            q0, q1 = start.pose.orientation, goal.pose.orientation
+            p0, p1 = start.pose.position, goal.pose.position
+            result = plan(self._request(
+                values, start=(q0.x, q0.y, q0.z, q0.w), goal=(q1.x, q1.y, q1.z, q1.w),
+                tolerance=request.tolerance, start_position=(p0.x, p0.y, p0.z),
+                goal_position=(p1.x, p1.y, p1.z)))
+        else:
+            result = refusal(reason)
+        response.plan.poses = self._serve(result, header, t0, values,
+                                          Report(result, header, self._label + 'interpolate'))
+
+    def _on_waypoints(self, path: Path) -> None:
+        try:
+            self._plan_waypoints(path)
+        except Cancelled:
+            pass
+        except Exception as error:  # as the service: a raising callback would stop the node
+            self._failed('waypoints', error)
+
+    def _plan_waypoints(self, path: Path) -> None:
+        """Plan through a Path's poses and publish what a service call publishes."""
+        values = self._values()
+        header = Header()
+        header.frame_id, reason = resolve_path_frame(
+            path.header.frame_id, [pose.header.frame_id for pose in path.poses],
+            values['frame_id'])
+        t0 = self._start(header, path.header.stamp)
+        times: Tuple[float, ...] = ()
+        if reason is None and len(path.poses) < 2:
+            reason = f'a Path of waypoints needs at least 2 poses, got {len(path.poses)}'
+        if reason is None:
+            times, reason = pose_times([pose.header.stamp.sec * NS_PER_S
+                                        + pose.header.stamp.nanosec for pose in path.poses])
+        if reason is None:
+            quaternions = [(o.x, o.y, o.z, o.w) for o in
+                           (pose.pose.orientation for pose in path.poses)]
+            positions = [(p.x, p.y, p.z) for p in (pose.pose.position for pose in path.poses)]
+            result = plan(self._request(
+                values, start=quaternions[0], goal=quaternions[-1],
+                waypoints=quaternions[1:-1], times=times, start_position=positions[0],
+                goal_position=positions[-1], waypoint_positions=positions[1:-1]))
+        else:
+            result = refusal(reason)
+        stamp = path.header.stamp
+        echo = (('request_stamp', stamp_text(stamp.sec, stamp.nanosec)),
+                ('request_frame', path.header.frame_id))
+        self._serve(result, header, t0, values,
+                    Report(result, header, self._label + 'waypoints', echo))
+
+    def _start(self, header: Header, stamp) -> int:
+        """Stamp ``header`` with t0, the request's ``stamp`` unless 0, else now; return t0."""
+        t0 = start_time(stamp.sec, stamp.nanosec, self._node.get_clock().now().nanoseconds)
+        header.stamp.sec, header.stamp.nanosec = divmod(t0, NS_PER_S)
+        return t0
+
+    @staticmethod
+    def _request(values: Dict[str, Any], **fields: Any) -> PlanRequest:
+        """Make the PlanRequest of ``fields`` with the channel's parameter ``values``."""
+        return PlanRequest(**{name: values[name] for name in PLAN_PARAMETERS}, **fields)
+
+    def _serve(self, result: Plan, header: Header, t0: int, values: Dict[str, Any],
+               report: Report) -> List[PoseStamped]:
+        """
+        Take a planned (or refused) request: fill the samples, log, queue the topics.
+
+        Returns the samples (empty when refused); the topics follow from the guard condition.
+        """
+        self._check()
+        poses: List[PoseStamped] = []
+        if result.ok:
+            # A new plan preempts the running stream (a refused request leaves it running).
+            self._stop_stream()
+            # t0 + tau_i: the plan's own times, also where segments are timed one by one.
+            secs, nanosecs = stamps(t0, result.tau)
+            poses = fill_poses(self._poses, result, header.frame_id, secs, nanosecs,
+                               self._check)
+            # The samples held for a late ~/path subscriber are gone: this plan's follow.
+            self._unsent.clear()
+            self._fresh = Answer(result, header, secs, nanosecs, values['stream'],
+                                 values['joint_name'])
+        logger = self._node.get_logger()
+        if result.level == 'ERROR':
+            logger.error(f'{report.name} refused: {result.message}')
+        elif result.level == 'WARN':
+            logger.warning(f'{report.name}: {result.message}')
+        self._reports.append(report)
+        self._publish_guard.trigger()
+        return poses
+
+    def _publish_topics(self) -> None:
+        try:
+            self._publish_fresh()
+        except Cancelled:
+            pass
+        except Exception as error:  # as the service: a raising callback would stop the node
+            self._failed('publishing', error)
+
+    def _publish_fresh(self) -> None:
+        while self._reports:
+            report = self._reports.popleft()
+            self._report.publish(report_message(f'{self._node.get_name()}: {report.name}',
+                                                report.plan, report.header, report.values))
+        if self._fresh is None:
+            return
+        answer = self._latest = self._fresh
+        self._fresh = None
+        self._unsent = {'path', 'trajectory'}
+        for name in ('path', 'trajectory'):
+            self._check()
+            self._send_latched(name, late=False)
+        self._check()
+        if self._distance.get_subscription_count():
+            self._distance.publish(distance_message(answer.plan.distances))
+        if answer.stream == 'burst':
+            self._publish_samples(answer, range(len(answer.secs)))
+        elif answer.stream == 'realtime':
+            self._stream = Stream(Schedule(answer.plan.tau), self._node.get_clock(),
+                                  partial(self._publish_samples, answer), self._node.context)
+
+    def _send_latched(self, name: str, late: bool) -> None:
+        """
+        Publish the latest plan on latched topic ``name`` if anyone subscribes, else hold it.
+
+        Held, the topic gets the header alone (no samples) where its history holds an older
+        plan, so that a late subscriber is never handed that one; it gets the latest when it
+        appears.
+        """
+        answer = self._latest
+        publisher = self._path if name == 'path' else self._trajectory
+        if answer is None or name not in self._unsent:
+            return
+        if publisher.get_subscription_count() == 0:
+            if not late and self._full[name]:  # else the history holds no plan's samples
+                publisher.publish(PoseArray(header=answer.header) if name == 'path' else
+                                  MultiDOFJointTrajectory(header=answer.header,
+                                                          joint_names=[answer.joint_name]))
+                self._full[name] = False
+            return
+        self._unsent.discard(name)
+        self._full[name] = True
+        if name == 'path':
+            # The response's samples: a request that refills them clears _unsent first.
+            self._path.publish(PoseArray(header=answer.header,
+                                         poses=[message.pose for message in self._poses]))
+        else:
+            self._trajectory.publish(fill_trajectory(self._trajectory_message, answer.plan,
+                                                     answer.header, answer.joint_name,
+                                                     self._check))
+
+    def _matched(self, name: str, info: QoSPublisherMatchedInfo) -> None:
+        """Hand a new subscriber of ``name`` the latest plan, if it was held for lack of one."""
+        if info.current_count_change > 0:
+            try:
+                self._send_latched(name, late=True)
+            except Cancelled:
+                pass
+            except Exception as error:
+                self._failed(f'publishing {name}', error)
+
+    def _publish_samples(self, answer: Answer, indices: range) -> None:
+        """Build and publish the stream's samples ``indices``, on each topic someone reads."""
+        orientation = self._orientation.get_subscription_count() > 0
+        rates = self._angular_velocity.get_subscription_count() > 0
+        if not indices or not (orientation or rates):
+            return
+        frame, plan = answer.header.frame_id, answer.plan
+        for index, q, omega in zip(indices, plan.quaternions[indices.start:indices.stop].tolist(),
+                                   plan.angular_velocity[indices.start:indices.stop].tolist()):
+            header = sample_header(frame, answer.secs[index], answer.nanosecs[index])
+            if orientation:
+                self._orientation.publish(orientation_message(header, q))
+            if rates:
+                self._angular_velocity.publish(rate_message(header, omega))
+
+    def _stop_stream(self) -> None:
+        if self._stream is not None:
+            self._stream.stop()
+            self._stream = None
+
+    def destroy(self) -> None:
+        """Stop the stream; the node destroys the entities."""
+        self._stop_stream()
