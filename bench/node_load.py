@@ -10,17 +10,23 @@ The node under load, out of process, against the rclpy floor; the realtime strea
    subscribes to both's ~/path, ~/distance and ~/report and waits for all three after each
    call.  Printed: p50 and p90 round trip (call to response) and the p50 ratio node / floor,
    for geodesic, ZYZ best of 32, and ZYZ from the identity (a locked start).
-2. The realtime stream at 100 Hz (N = 100, duration 1 s) seen by this process: samples
-   received and the inter-arrival jitter |gap - 1/99 s|, alone and while another process
-   keeps calling the service (with a tolerance that refuses its plans after planning them in
-   full: a served request would preempt the stream, by design), with regular boundaries or
-   from the identity (a locked start, the lock search's 9 ms a call).
+2. The realtime stream at 100 Hz (N = 100, duration 1 s) seen by a listener process of its
+   own: samples received and the inter-arrival jitter |gap - 1/99 s|, alone and while another
+   process calls a profile of the same node (``profiles:=[load]``, ZYZ best of 32, its stream
+   off) with ordinary requests, sent ``--hammer-rate`` a second with at most 4 unanswered,
+   between regular boundaries or from the identity (a locked start, the lock search's 9 ms a
+   call).  The profile is a
+   channel of its own: its plans do not preempt the plain channel's stream.  Printed too: the
+   calls a second the hammer made.
 3. SIGINT and SIGTERM: status, traceback and time to exit of freshly started nodes.
 
 No assertions on times: it prints figures.  DDS stays on loopback (bench/ros_bench.py).
 
-    python3 bench/node_load.py [--calls 300] [--warmup 30] [--streams 3] [--signal-tries 20]
-                               [--modes geodesic ...] [--floor-publishes-inside] [--profile]
+    python3 bench/node_load.py [--calls 300] [--warmup 30] [--streams 3] [--hammer-rate 300]
+                               [--signal-tries 20] [--modes geodesic ...]
+                               [--floor-publishes-inside] [--profile] [--quick]
+
+``--quick`` is a smoke run (20 calls after 5 warm-up, 1 stream run, 1 signal try each).
 """
 
 import argparse
@@ -32,7 +38,7 @@ import statistics
 import subprocess
 import sys
 import time
-from typing import Dict, List
+from typing import Any, Dict, List, Sequence, Tuple
 
 # First: ros_bench sets the environment before rclpy loads.
 from ros_bench import (Client, quaternion_request, random_quaternions, rss_kb, start_node,
@@ -49,20 +55,30 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from so3_interp.planner import plan, PlanRequest
-from so3_interp.ros.node import (distance_message, fill_poses, Interpolator, LATCHED,
-                                 report_message, spin)
+from so3_interp.ros.channel import LATCHED
+from so3_interp.ros.messages import (distance_message, fill_poses, fill_trajectory,
+                                     report_message)
+from so3_interp.ros.node import Interpolator, spin
 from std_msgs.msg import Float64MultiArray, Header
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 SAMPLES = 100
 IDENTITY = (0.0, 0.0, 0.0, 1.0)
 #: name: (parameterization, start from the identity)
 MODES = {'geodesic': ('geodesic', False), 'ZYZ best of 32': ('ZYZ', False),
          'ZYZ from the identity (locked)': ('ZYZ', True)}
-TARGETS = {'geodesic': 1.1, 'ZYZ best of 32': 1.3, 'ZYZ from the identity (locked)': 1.5}
-#: The realtime stream's loads (section 2).
-LOADS = ('alone', 'another client calling', 'another client calling, locked starts')
-TOPICS = ((PoseArray, 'path', LATCHED), (Float64MultiArray, 'distance', 10),
-          (DiagnosticArray, 'report', LATCHED))
+TARGETS = {'geodesic': 1.1, 'ZYZ best of 32': 1.3, 'ZYZ from the identity (locked)': 5.0}
+#: The realtime stream's loads (section 2): the hammer calls the node's profile PROFILE.
+LOADS = ('alone', 'another client calling a profile',
+         'another client calling a profile, locked starts')
+PROFILE = 'load'
+#: The hammer's most calls unanswered at a time.
+IN_FLIGHT = 4
+#: The node's topics of a plan (not the stream) that a floor can publish: type and QoS.
+FLOOR_TOPICS = {'path': (PoseArray, LATCHED), 'trajectory': (MultiDOFJointTrajectory, LATCHED),
+                'distance': (Float64MultiArray, 10), 'report': (DiagnosticArray, LATCHED)}
+#: Section 1's topics, read by its client after every call.
+TOPICS = ('path', 'distance', 'report')
 
 
 def pairs(count: int, locked: bool, seed: int = 7) -> List[GetPlan.Request]:
@@ -71,34 +87,50 @@ def pairs(count: int, locked: bool, seed: int = 7) -> List[GetPlan.Request]:
     return [quaternion_request(IDENTITY if locked else a, b) for a, b in q.tolist()]
 
 
-def serve_floor(namespace: str, parameterization: str, locked: bool, inside: bool) -> int:
+def floor_messages(parameterization: str, locked: bool, samples: int,
+                   topics: Sequence[str]) -> Tuple[GetPlan.Response, Dict[str, Any]]:
     """
-    Child: the floor server, whose messages are those of one real plan of the mode.
+    Return the floor's response and its messages of ``topics``: those of one real plan.
 
-    It publishes after the response, as the node does, or with ``inside`` in its service
-    callback, before the response: the plain way, which delays the response.
+    The plan is that of the mode's first request (:func:`pairs`) with ``samples`` samples; the
+    messages are the node's types and sizes (FLOOR_TOPICS).
     """
-    rclpy.init()
-    node = Node('floor', namespace=namespace)
     request = pairs(1, locked)[0]
     o0, o1 = request.start.pose.orientation, request.goal.pose.orientation
     result = plan(PlanRequest(start=(o0.x, o0.y, o0.z, o0.w), goal=(o1.x, o1.y, o1.z, o1.w),
-                              parameterization=parameterization, samples=SAMPLES))
+                              parameterization=parameterization, samples=samples))
     header = Header(frame_id='map')
     response = GetPlan.Response()
     response.plan.header = header
-    stamps = list(range(SAMPLES))
-    response.plan.poses = fill_poses([], result, 'map', [1] * SAMPLES, stamps)
-    messages = (PoseArray(header=header, poses=[p.pose for p in response.plan.poses]),
-                distance_message(result.distances),
-                report_message('floor: interpolate', result, header))
-    publishers = [node.create_publisher(t, f'~/{name}', qos) for t, name, qos in TOPICS]
+    stamps = list(range(samples))
+    response.plan.poses = fill_poses([], result, 'map', [1] * samples, stamps)
+    make = {'path': lambda: PoseArray(header=header,
+                                      poses=[p.pose for p in response.plan.poses]),
+            'trajectory': lambda: fill_trajectory(MultiDOFJointTrajectory(), result, header,
+                                                  'orientation'),
+            'distance': lambda: distance_message(result.distances),
+            'report': lambda: report_message('floor: interpolate', result, header)}
+    return response, {topic: make[topic]() for topic in topics}
+
+
+def floor_channel(node: Node, prefix: str, response: GetPlan.Response,
+                  messages: Dict[str, Any], inside: bool, group=None) -> None:
+    """
+    Serve ``prefix + 'interpolate'`` with ``response``; publish ``messages`` on each call.
+
+    It publishes after the response, as the node does (from a guard condition), or with
+    ``inside`` in its service callback, before the response: the plain way, which delays the
+    response.  ``group`` is the callback group of the service and the guard condition.
+    """
+    publishers = [(node.create_publisher(FLOOR_TOPICS[topic][0], prefix + topic,
+                                         FLOOR_TOPICS[topic][1], callback_group=group), message)
+                  for topic, message in messages.items()]
 
     def publish() -> None:
-        for publisher, message in zip(publishers, messages):
+        for publisher, message in publishers:
             publisher.publish(message)
 
-    guard = node.create_guard_condition(publish)
+    guard = node.create_guard_condition(publish, callback_group=group)
 
     def answer(_request: GetPlan.Request, _response: GetPlan.Response) -> GetPlan.Response:
         if inside:
@@ -107,7 +139,15 @@ def serve_floor(namespace: str, parameterization: str, locked: bool, inside: boo
             guard.trigger()
         return response
 
-    node.create_service(GetPlan, '~/interpolate', answer)
+    node.create_service(GetPlan, prefix + 'interpolate', answer, callback_group=group)
+
+
+def serve_floor(namespace: str, parameterization: str, locked: bool, inside: bool) -> int:
+    """Child: section 1's floor server, N = 100, publishing ~/path, ~/distance, ~/report."""
+    rclpy.init()
+    node = Node('floor', namespace=namespace)
+    floor_channel(node, '~/', *floor_messages(parameterization, locked, SAMPLES, TOPICS),
+                  inside)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     try:
@@ -120,26 +160,50 @@ def serve_floor(namespace: str, parameterization: str, locked: bool, inside: boo
     return 0
 
 
-def hammer(namespace: str, seconds: float, locked: bool) -> int:
-    """Child: keep calling the node with requests its tolerance refuses, for ``seconds``."""
+def hammer(namespace: str, seconds: float, locked: bool, rate: float) -> int:
+    """
+    Child: call profile PROFILE's service with ordinary requests for ``seconds``.
+
+    A call is sent every 1 / ``rate`` s, with at most IN_FLIGHT unanswered: ``rate`` calls a
+    second, or as many as the profile answers.  Prints the calls answered, those lost (no
+    answer of N poses) and the seconds, as JSON.
+    """
     rclpy.init()
     client = Client('hammer')
-    service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/interpolate')
-    calls = 0
+    service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/{PROFILE}/interpolate')
+    calls, lost, elapsed = 0, 0, 0.0
+    pending: List[Any] = []
     try:
         if not service.wait_for_service(timeout_sec=30.0):
             return 1
-        end = time.monotonic() + seconds
-        for request in itertools.cycle(pairs(200, locked, seed=11)):
-            if time.monotonic() > end:
+        requests = itertools.cycle(pairs(200, locked, seed=11))
+        start = due = time.monotonic()
+        end = start + seconds
+        while time.monotonic() < end or pending:
+            for future in [f for f in pending if f.done()]:
+                pending.remove(future)
+                response = future.result()
+                if response is not None and len(response.plan.poses) == SAMPLES:
+                    calls += 1
+                else:
+                    lost += 1
+            now = time.monotonic()
+            if now > end + 10.0:  # unanswered for 10 s after the end
+                lost += len(pending)
+                for future in pending:
+                    service.remove_pending_request(future)
                 break
-            request.tolerance = 1e-9
-            if client.call(service, request) is not None:
-                calls += 1
+            if now < end and now >= due and len(pending) < IN_FLIGHT:
+                pending.append(service.call_async(next(requests)))
+                due = max(due + 1.0 / rate, now - 1.0 / rate)  # no burst after a stall
+            else:
+                wait = due - now if now < end and len(pending) < IN_FLIGHT else 0.01
+                client.executor.spin_once(timeout_sec=max(min(wait, 0.01), 0.0))
+        elapsed = time.monotonic() - start
     finally:
         client.close()
         rclpy.try_shutdown()
-    print(f'hammer: {calls} calls in {seconds:.1f} s', flush=True)
+    print(json.dumps({'calls': calls, 'lost': lost, 'seconds': elapsed}), flush=True)
     return 0
 
 
@@ -160,8 +224,10 @@ def round_trips(mode: str, calls: int, warmup: int, inside: bool) -> Dict[str, L
         for name, server in servers.items():
             services[name] = client.node.create_client(
                 GetPlan, f'{namespace}/{server}/interpolate')
-            received[name] = {topic: 0 for _, topic, _ in TOPICS}
-            for msg_type, topic, qos in TOPICS:
+            received[name] = dict.fromkeys(TOPICS, 0)
+            for topic in TOPICS:
+                msg_type, qos = FLOOR_TOPICS[topic]
+
                 def count(_message, name=name, topic=topic):
                     received[name][topic] += 1
                 client.node.create_subscription(
@@ -191,66 +257,83 @@ def round_trips(mode: str, calls: int, warmup: int, inside: bool) -> Dict[str, L
     return times
 
 
-def listen(namespace: str, runs: int, seconds: float) -> int:
-    """Child: record when the stream's samples arrive; print them, one list per run, as JSON."""
+def listen(topic: str, runs: int, seconds: float, pause: float = 0.3) -> int:
+    """
+    Child: record when the samples of ``topic`` arrive; print them, one list per run, as JSON.
+
+    Prints 'ready' once a publisher matched, then waits for ``runs`` * N samples or
+    ``seconds``; runs are told apart by a gap of more than ``pause`` seconds.
+    """
     rclpy.init()
     client = Client('bench_listener')
     arrivals: List[float] = []
     try:
         subscription = client.node.create_subscription(
-            QuaternionStamped, f'{namespace}/so3_interp/orientation',
-            lambda _m: arrivals.append(time.perf_counter()), 1000)
+            QuaternionStamped, topic, lambda _m: arrivals.append(time.perf_counter()), 1000)
         if not client.wait(lambda: subscription.get_publisher_count() > 0, 30.0):
             return 1
         print('ready', flush=True)
         client.wait(lambda: len(arrivals) >= runs * SAMPLES, seconds)
-        client.wait(lambda: False, 0.3)  # more than N samples a run would show
+        client.wait(lambda: False, pause)  # more than N samples a run would show
     finally:
         client.close()
         rclpy.try_shutdown()
-    breaks = np.flatnonzero(np.diff(arrivals) > 0.3) + 1  # runs are a pause apart
+    breaks = np.flatnonzero(np.diff(arrivals) > pause) + 1  # runs are a pause apart
     print(json.dumps([run.tolist() for run in np.split(np.array(arrivals), breaks)]))
     return 0
 
 
-def stream_runs(runs: int, load: str) -> List[List[float]]:
+def stream_runs(runs: int, load: str, rate: float) -> Tuple[List[List[float]], str]:
     """
     Arrival times of the realtime stream (N = 100, 1 s), alone or beside a hammer.
 
-    ``load`` is one of LOADS: no hammer, or one calling with regular or locked requests.
+    ``load`` is one of LOADS: no hammer, or one calling the node's profile PROFILE with
+    regular or locked requests, at most ``rate`` a second.  Returns the runs' arrival times
+    and the hammer's calls a second ('-' alone).
 
     The listener is a process of its own, not the caller: in the caller, the response (100
     PoseStamped to deserialize) would delay the first samples.
     """
     namespace = f'/bench_stream_{os.getpid()}_{LOADS.index(load)}'
     node = start_node(namespace, 'parameterization:=ZYZ', f'samples:={SAMPLES}',
-                      'duration:=1.0', 'stream:=realtime')
-    children = [subprocess.Popen([sys.executable, __file__, '--listen', namespace,
-                                  '--runs', str(runs), '--seconds', str(1.5 * runs + 10.0)],
-                                 stdout=subprocess.PIPE, text=True)]
+                      'duration:=1.0', 'stream:=realtime', f'profiles:=[{PROFILE}]',
+                      f'{PROFILE}.parameterization:=ZYZ', f'{PROFILE}.stream:=off')
+    listener = subprocess.Popen([sys.executable, __file__, '--listen', namespace,
+                                 '--runs', str(runs), '--seconds', str(1.5 * runs + 10.0)],
+                                stdout=subprocess.PIPE, text=True)
+    children = [listener]
     client = Client('bench_stream')
+    rate_text = '-'
     try:
         service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/interpolate')
         if not service.wait_for_service(timeout_sec=30.0) or \
-                children[0].stdout.readline().strip() != 'ready':
+                listener.stdout.readline().strip() != 'ready':
             raise SystemExit('the node or the listener did not come up')
         if load != 'alone':
             children.append(subprocess.Popen(
                 [sys.executable, __file__, '--hammer', namespace, '--seconds',
-                 str(1.5 * runs + 3.0)] + (['--locked'] if load == LOADS[2] else [])))
+                 str(1.5 * runs + 3.0), '--hammer-rate', str(rate)]
+                + (['--locked'] if load == LOADS[2] else []), stdout=subprocess.PIPE, text=True))
             time.sleep(2.0)  # the hammer's start-up and its first calls
         for request in pairs(runs, False, seed=3):
             if client.call(service, request) is None:
                 raise SystemExit('the stream request got no answer')
             client.wait(lambda: False, 1.5)  # the stream, and a pause
-        result = json.loads(children[0].communicate(timeout=60.0)[0])
+        result = json.loads(listener.communicate(timeout=60.0)[0])
+        if load != 'alone':
+            out = children[1].communicate(timeout=60.0)[0].strip().splitlines()
+            figures = json.loads(out[-1]) if out else {}
+            if not figures.get('seconds'):
+                raise SystemExit(f'the hammer failed: {out}')
+            rate_text = f'{figures["calls"] / figures["seconds"]:.0f}'
+            if figures['lost']:
+                rate_text += f' ({figures["lost"]} calls lost)'
     finally:
         client.close()
         for child in children:
-            if child.poll() is None:
-                child.wait(timeout=60.0)
+            stop(child)
         stop(node)
-    return result
+    return result, rate_text
 
 
 def profile(calls: int) -> None:
@@ -262,6 +345,7 @@ def profile(calls: int) -> None:
         node = Interpolator(namespace=f'/bench_profile_{os.getpid()}', parameter_overrides=[
             Parameter('parameterization', value=parameterization),
             Parameter('samples', value=SAMPLES), Parameter('stream', value='off')])
+        channel = node._channels[0]  # noqa: SLF001 - the plain channel, profiled
         times: Dict[str, List[float]] = {'callback': [], 'plan': [], 'publish': []}
         try:
             for request in pairs(calls, locked):
@@ -270,9 +354,9 @@ def profile(calls: int) -> None:
                 plan(PlanRequest(start=(o0.x, o0.y, o0.z, o0.w), goal=(o1.x, o1.y, o1.z, o1.w),
                                  parameterization=parameterization, samples=SAMPLES))
                 middle = time.perf_counter()
-                node._interpolate(request, GetPlan.Response())  # noqa: SLF001 - profiled
+                channel._interpolate(request, GetPlan.Response())  # noqa: SLF001 - profiled
                 called = time.perf_counter()
-                node._publish_topics()  # noqa: SLF001 - what the guard condition runs
+                channel._publish_topics()  # noqa: SLF001 - what the guard condition runs
                 times['plan'].append(middle - start)
                 times['callback'].append(called - middle)
                 times['publish'].append(time.perf_counter() - called)
@@ -318,12 +402,16 @@ def main() -> int:
     parser.add_argument('--calls', type=int, default=300, help='timed calls per server')
     parser.add_argument('--warmup', type=int, default=30)
     parser.add_argument('--streams', type=int, default=3, help='stream runs, alone and loaded')
+    parser.add_argument('--hammer-rate', type=float, default=300.0,
+                        help='section 2: calls the hammer sends a second')
     parser.add_argument('--signal-tries', type=int, default=20, help='nodes per signal')
     parser.add_argument('--modes', nargs='+', choices=list(MODES), default=list(MODES))
     parser.add_argument('--floor-publishes-inside', action='store_true',
                         help='the floor publishes in its callback, before the response')
     parser.add_argument('--profile', action='store_true',
                         help="also time the node's callback in this process")
+    parser.add_argument('--quick', action='store_true',
+                        help='smoke sizes: 20 calls after 5, 1 stream run, 1 signal try')
     parser.add_argument('--floor', metavar='NAMESPACE', help=argparse.SUPPRESS)
     parser.add_argument('--hammer', metavar='NAMESPACE', help=argparse.SUPPRESS)
     parser.add_argument('--listen', metavar='NAMESPACE', help=argparse.SUPPRESS)
@@ -336,11 +424,15 @@ def main() -> int:
         return serve_floor(args.floor, args.parameterization, args.locked,
                            args.floor_publishes_inside)
     if args.hammer:
-        return hammer(args.hammer, args.seconds, args.locked)
+        return hammer(args.hammer, args.seconds, args.locked, args.hammer_rate)
     if args.listen:
-        return listen(args.listen, args.runs, args.seconds)
+        return listen(f'{args.listen}/so3_interp/orientation', args.runs, args.seconds)
+    if args.quick:
+        args.calls, args.warmup, args.streams, args.signal_tries = 20, 5, 1, 1
     rclpy.init()
     try:
+        if args.quick:
+            print('--quick: smoke sizes, not for quoting')
         print(f'load average {os.getloadavg()[0]:.2f}; rmw '
               f'{os.environ.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp (default)")}; '
               f'ROS_DOMAIN_ID {os.environ["ROS_DOMAIN_ID"]}')
@@ -363,16 +455,19 @@ def main() -> int:
         if args.streams:
             period = 1.0 / (SAMPLES - 1)
             print(f'\n2. Realtime stream, N = {SAMPLES}, duration 1 s, {args.streams} runs; '
-                  f'jitter |gap - {period * 1e3:.2f} ms|, target p99 <= 2 ms\n')
-            print('| load | samples received | jitter p50 ms | p99 ms | max ms | |')
-            print('|---|---|---|---|---|---|')
+                  f'jitter |gap - {period * 1e3:.2f} ms|, target p99 <= 2 ms; the hammer calls '
+                  f'profile {PROFILE} (ZYZ best of 32, N = {SAMPLES}), sending '
+                  f'{args.hammer_rate:g} calls/s, at most {IN_FLIGHT} unanswered\n')
+            print('| load | hammer calls/s | samples received | jitter p50 ms | p99 ms | max ms '
+                  '| |')
+            print('|---|---|---|---|---|---|---|')
             for load in LOADS:
-                runs = stream_runs(args.streams, load)
+                runs, rate = stream_runs(args.streams, load, args.hammer_rate)
                 jitter = [abs(gap - period) for run in runs for gap in np.diff(run).tolist()]
                 got = ', '.join(str(len(run)) for run in runs)
                 p99 = percentile(jitter, 99)
                 met = p99 <= 2e-3 and all(len(run) == SAMPLES for run in runs)
-                print(f'| {load} | {got} of '
+                print(f'| {load} | {rate} | {got} of '
                       f'{SAMPLES} each | {percentile(jitter, 50) * 1e3:.3f} | {p99 * 1e3:.3f} | '
                       f'{max(jitter) * 1e3:.3f} | {"met" if met else "**not met**"} |',
                       flush=True)

@@ -31,7 +31,7 @@ from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
 import numpy as np
 import rclpy
-from so3_interp.ros.node import LATCHED
+from so3_interp.ros.channel import LATCHED
 
 MODES = ('geodesic', 'ZYZ')
 
