@@ -6,6 +6,7 @@ filled in place: refilling costs a fifth of building anew (see doc/benchmarks.md
 """
 
 import array
+import gc
 from typing import Any, Callable, Iterator, List, Tuple
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -39,14 +40,30 @@ def _blocks(messages: list, size: int, make: Callable[[], Any],
     Resize ``messages`` to ``size`` block by block; yield each block's (first, stop).
 
     Cut to ``size`` at once, or extended with new ``make()`` ones a block at a time, after
-    ``between()``: building messages costs as much as filling them.
+    ``between()``: building messages costs as much as filling them.  New messages are taken
+    out of the cyclic garbage collector's walk (``gc.freeze``): the node keeps them for good,
+    as buffers that grow to the largest N asked, and walked by every full collection, 100,000
+    poses made each such pause about 0.1 s, during which no other thread runs (measured).
+    Frozen, they are still freed by reference counting when a buffer shrinks.
     """
     del messages[size:]
     for first in range(0, size, BLOCK):
         between()
         stop = min(first + BLOCK, size)
-        messages.extend(make() for _ in range(stop - len(messages)))
+        if len(messages) < stop:
+            messages.extend(make() for _ in range(stop - len(messages)))
+            gc.freeze()
         yield first, stop
+
+
+def _columns(values: np.ndarray, first: int, stop: int) -> List[List[float]]:
+    """
+    Return rows ``first`` to ``stop`` of ``values`` (N, k) as k lists of floats, one a column.
+
+    Columns, not rows: a list per row would be 10,000 objects for the collector to track and
+    walk, each block; floats are not tracked.
+    """
+    return values[first:stop].T.tolist()
 
 
 def fill_poses(poses: List[PoseStamped], result: Plan, frame: str, secs: List[int],
@@ -60,9 +77,9 @@ def fill_poses(poses: List[PoseStamped], result: Plan, frame: str, secs: List[in
     called before each block of BLOCK poses; what it raises ends the fill.
     """
     for first, stop in _blocks(poses, len(secs), PoseStamped, between):
-        for message, (x, y, z, w), (px, py, pz), sec, nanosec in zip(
-                poses[first:stop], result.quaternions[first:stop].tolist(),
-                result.positions[first:stop].tolist(), secs[first:stop], nanosecs[first:stop]):
+        for message, x, y, z, w, px, py, pz, sec, nanosec in zip(
+                poses[first:stop], *_columns(result.quaternions, first, stop),
+                *_columns(result.positions, first, stop), secs[first:stop], nanosecs[first:stop]):
             header = message.header
             header.frame_id = frame
             stamp = header.stamp
@@ -94,10 +111,6 @@ def rate_message(header: Header, omega: List[float]) -> Vector3Stamped:
     return Vector3Stamped(header=header, vector=Vector3(x=x, y=y, z=z))
 
 
-def _set_vector(vector: Vector3, values: List[float]) -> None:
-    vector.x, vector.y, vector.z = values
-
-
 def fill_trajectory(message: MultiDOFJointTrajectory, result: Plan, header: Header,
                     joint: str, between: Callable[[], None] = _nothing
                     ) -> MultiDOFJointTrajectory:
@@ -116,17 +129,21 @@ def fill_trajectory(message: MultiDOFJointTrajectory, result: Plan, header: Head
                result.linear_acceleration, result.angular_velocity, result.angular_acceleration)
     points = message.points
     for first, stop in _blocks(points, len(secs), _new_point, between):
-        rows = [column[first:stop].tolist() for column in columns]
-        for point, (x, y, z, w), position, velocity, acceleration, omega, alpha, sec, nanosec \
-                in zip(points[first:stop], *rows, secs[first:stop], nanosecs[first:stop]):
+        values = [value for column in columns for value in _columns(column, first, stop)]
+        for (point, x, y, z, w, px, py, pz, vx, vy, vz, ax, ay, az, wx, wy, wz, bx, by, bz,
+             sec, nanosec) in zip(points[first:stop], *values, secs[first:stop],
+                                  nanosecs[first:stop]):
             transform = point.transforms[0]
-            _set_vector(transform.translation, position)
-            rotation = transform.rotation
+            translation, rotation = transform.translation, transform.rotation
+            translation.x, translation.y, translation.z = px, py, pz
             rotation.x, rotation.y, rotation.z, rotation.w = x, y, z, w
-            for twist, linear, angular in ((point.velocities[0], velocity, omega),
-                                           (point.accelerations[0], acceleration, alpha)):
-                _set_vector(twist.linear, linear)
-                _set_vector(twist.angular, angular)
+            velocity, acceleration = point.velocities[0], point.accelerations[0]
+            linear, angular = velocity.linear, velocity.angular
+            linear.x, linear.y, linear.z = vx, vy, vz
+            angular.x, angular.y, angular.z = wx, wy, wz
+            linear, angular = acceleration.linear, acceleration.angular
+            linear.x, linear.y, linear.z = ax, ay, az
+            angular.x, angular.y, angular.z = bx, by, bz
             elapsed = point.time_from_start
             elapsed.sec, elapsed.nanosec = sec, nanosec
     return message
