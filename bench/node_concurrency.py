@@ -33,7 +33,8 @@ d. The realtime stream beside a large plan: the node's plain channel (ZYZ, N = 1
    big loop starts) and while the big loop of (c) runs on the node.  Printed: samples
    received and the jitter |gap - 1/99 s|; goal p99 <= 2 ms under the loop.  The machine's
    floor under the same load: a bare rclpy publisher thread at 100 Hz (precomputed
-   messages) in a process of its own, to its own listener.
+   messages) in a process of its own, to its own listener (both node_load.py's, as in its
+   section 2's floor rows).
 
 ``--quick`` is a smoke run (N = 10,000, 2 calls, 5 s, 1 stream run), not for quoting.  No
 assertions on times: it prints figures.  DDS stays on loopback (bench/ros_bench.py).
@@ -54,26 +55,25 @@ import time
 from typing import Dict, List, Optional
 
 # First: ros_bench sets the environment before rclpy loads.
-from ros_bench import Client, rss_kb, start_node, stop
+from ros_bench import Client, last_json, ready, rss_kb, start_node, stop
 
 from common import machine, percentile, verdict  # noqa: I100
 
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped  # noqa: I100
 from nav_msgs.srv import GetPlan
-from node_load import floor_channel, floor_messages, FLOOR_TOPICS, listen, pairs, SAMPLES
+from node_load import (floor_channel, floor_messages, floor_stream_runs, FLOOR_TOPICS, pairs,
+                       PERIOD, SAMPLES, start_listener)
 import numpy as np
 from rcl_interfaces.srv import GetParameters
 import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.executors import (ExternalShutdownException, MultiThreadedExecutor,
-                             SingleThreadedExecutor)
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message, serialize_message
 from so3_interp.planner import plan, PLAN_PARAMETERIZATIONS, PlanRequest
 from so3_interp.ros.channel import STREAM_DEPTH
 from so3_interp.ros.node import Interpolator, spin, SWITCH_INTERVAL
-from std_msgs.msg import Header
 
 #: Section (a)'s topics whose message each call must bring: all but the stream's.
 PLAN_TOPICS = ('path', 'trajectory', 'distance', 'report')
@@ -84,7 +84,6 @@ PARAMETER, SMALL = 'small.samples', SAMPLES
 GOALS = {'a': 1.5, 'b': 1.5, 'c': 0.1, 'd': 2e-3}
 #: The pause between two stream runs (s); a listener tells runs apart by a gap of PAUSE / 2.
 PAUSE = 2.0
-PERIOD = 1.0 / (SAMPLES - 1)
 CALL_TIMEOUT = 300.0
 
 
@@ -171,70 +170,11 @@ def big_loop(service_name: str, samples: int) -> int:
     return 0
 
 
-def floor_stream(namespace: str, runs: int) -> int:
-    """
-    Child: a bare rclpy publisher thread, ``runs`` runs of N = 100 samples at 1/99 s.
-
-    Precomputed QuaternionStamped on ~/orientation (the node's QoS), from the first
-    subscriber on, PAUSE apart; the executor spins, idle, in the main thread.
-    """
-    rclpy.init()
-    node = Node('floor_stream', namespace=namespace)
-    publisher = node.create_publisher(QuaternionStamped, '~/orientation', STREAM_DEPTH)
-    messages = [QuaternionStamped(header=Header(frame_id='map')) for _ in range(SAMPLES)]
-    done = threading.Event()
-
-    def run() -> None:
-        try:
-            deadline = time.monotonic() + 30.0
-            while not publisher.get_subscription_count() and time.monotonic() < deadline:
-                time.sleep(0.01)
-            time.sleep(PAUSE)
-            for _ in range(runs):
-                start = time.perf_counter()
-                for index, message in enumerate(messages):
-                    delay = start + index * PERIOD - time.perf_counter()
-                    if delay > 0:
-                        time.sleep(delay)
-                    publisher.publish(message)
-                time.sleep(PAUSE)
-        finally:
-            done.set()
-
-    thread = threading.Thread(target=run, daemon=True)
-    thread.start()
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        while not done.is_set() and executor.context.ok():
-            executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
-
-
 def child(*arguments: str, stdin: bool = False) -> subprocess.Popen:
     """Start this script as a child with ``arguments``; its stdout piped."""
     return subprocess.Popen([sys.executable, __file__, *arguments], text=True,
                             stdout=subprocess.PIPE,
                             stdin=subprocess.PIPE if stdin else subprocess.DEVNULL)
-
-
-def ready(process: subprocess.Popen, what: str) -> None:
-    """Wait for a child's 'ready' line."""
-    if process.stdout.readline().strip() != 'ready':
-        raise SystemExit(f'{what} did not come up (status {process.poll()})')
-
-
-def last_json(process: subprocess.Popen, what: str, timeout: float):
-    """Wait for a child to end; return the JSON of its last line."""
-    out = process.communicate(timeout=timeout)[0].strip().splitlines()
-    if process.returncode != 0 or not out:
-        raise SystemExit(f'{what} failed (status {process.returncode})')
-    return json.loads(out[-1])
 
 
 def stop_all(children: List[subprocess.Popen]) -> None:
@@ -457,8 +397,8 @@ def small_calls(namespace: str, server: str, seconds: float, rate: float) -> Dic
 
 def stream_runs(namespace: str, runs: int) -> List[List[float]]:
     """Have the node's plain channel stream ``runs`` times; return its listener's arrivals."""
-    listener = child('--listen', f'{namespace}/so3_interp/orientation', '--runs', str(runs),
-                     '--seconds', str((PAUSE + 1.5) * runs + 30.0))
+    listener = start_listener(f'{namespace}/so3_interp/orientation', runs,
+                              (PAUSE + 1.5) * runs + 30.0, PAUSE / 2)
     client = Client('bench_stream')
     try:
         service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/interpolate')
@@ -473,18 +413,6 @@ def stream_runs(namespace: str, runs: int) -> List[List[float]]:
     finally:
         client.close()
         stop(listener)
-
-
-def floor_stream_runs(namespace: str, runs: int) -> List[List[float]]:
-    """Run the floor stream to a listener of its own; return the arrivals."""
-    listener = child('--listen', f'{namespace}/floor_stream/orientation', '--runs', str(runs),
-                     '--seconds', str((PAUSE + 1.5) * runs + 30.0))
-    children = [listener, child('--floor-stream', namespace, '--runs', str(runs))]
-    try:
-        ready(listener, '(d) the floor listener')
-        return last_json(listener, '(d) the floor listener', (PAUSE + 1.5) * runs + 90.0)
-    finally:
-        stop_all(children)
 
 
 def concurrency(args, server: str) -> Dict[str, object]:
@@ -519,7 +447,7 @@ def concurrency(args, server: str) -> Dict[str, object]:
             figures['small'] = small_calls(namespace, server, args.seconds, args.rate)
         if streams:
             figures['stream'] = stream_runs(namespace, args.streams)
-            figures['floor stream'] = floor_stream_runs(namespace, args.streams)
+            figures['floor stream'] = floor_stream_runs(namespace, args.streams, PAUSE)
         figures['big'] = last_json(loop, '(c) the big loop', CALL_TIMEOUT)  # closes its stdin
     finally:
         stop_all(children)
@@ -588,18 +516,11 @@ def main() -> int:
     parser.add_argument('--floor', metavar='NAMESPACE', help=argparse.SUPPRESS)
     parser.add_argument('--shape', choices='ac', help=argparse.SUPPRESS)
     parser.add_argument('--big-loop', metavar='SERVICE', help=argparse.SUPPRESS)
-    parser.add_argument('--listen', metavar='TOPIC', help=argparse.SUPPRESS)
-    parser.add_argument('--floor-stream', metavar='NAMESPACE', help=argparse.SUPPRESS)
-    parser.add_argument('--runs', type=int, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.floor:
         return serve_floor(args.floor, args.shape, args.samples, args.parameterization)
     if args.big_loop:
         return big_loop(args.big_loop, args.samples)
-    if args.listen:
-        return listen(args.listen, args.runs, args.seconds, PAUSE / 2)
-    if args.floor_stream:
-        return floor_stream(args.floor_stream, args.runs)
     if args.quick:
         args.samples, args.calls, args.seconds, args.streams = 10_000, 2, 5.0, 1
     began = time.monotonic()

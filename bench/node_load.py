@@ -12,12 +12,16 @@ The node under load, out of process, against the rclpy floor; the realtime strea
    for geodesic, ZYZ best of 32, and ZYZ from the identity (a locked start).
 2. The realtime stream at 100 Hz (N = 100, duration 1 s) seen by a listener process of its
    own: samples received and the inter-arrival jitter |gap - 1/99 s|, alone and while another
-   process calls a profile of the same node (``profiles:=[load]``, ZYZ best of 32, its stream
-   off) with ordinary requests, sent ``--hammer-rate`` a second with at most 4 unanswered,
-   between regular boundaries or from the identity (a locked start, the lock search's 9 ms a
-   call).  The profile is a
-   channel of its own: its plans do not preempt the plain channel's stream.  Printed too: the
-   calls a second the hammer made.
+   process, the hammer, calls a profile of the same node (``profiles:=[load]``, ZYZ best of
+   32, its stream off) with ordinary requests, sent ``--hammer-rate`` a second with at most 4
+   unanswered, between regular boundaries or from the identity (a locked start, the lock
+   search's 9 ms a call).  The profile is a channel of its own: its plans do not preempt the
+   plain channel's stream.  After each hammer load's node row, a floor row ("floor: bare
+   rclpy publisher thread, ..."; "(floor)" where the node's rows say met or not): the
+   machine's own jitter under the same load, a bare rclpy publisher thread at 100 Hz
+   (precomputed QuaternionStamped, the node's QoS) in a process of its own to a listener of
+   its own, while the same hammer keeps calling the node.  Printed too: the hammer's answers a
+   second while each stream ran (first to last sample), and its lost calls if any.
 3. SIGINT and SIGTERM: status, traceback and time to exit of freshly started nodes.
 
 No assertions on times: it prints figures.  DDS stays on loopback (bench/ros_bench.py).
@@ -37,12 +41,13 @@ import signal
 import statistics
 import subprocess
 import sys
+import threading
 import time
 from typing import Any, Dict, List, Sequence, Tuple
 
 # First: ros_bench sets the environment before rclpy loads.
-from ros_bench import (Client, quaternion_request, random_quaternions, rss_kb, start_node,
-                       stop)
+from ros_bench import (Client, last_json, quaternion_request, random_quaternions, ready,
+                       rss_kb, start_node, stop)
 
 from common import percentile  # noqa: I100
 
@@ -55,7 +60,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from so3_interp.planner import plan, PlanRequest
-from so3_interp.ros.channel import LATCHED
+from so3_interp.ros.channel import LATCHED, STREAM_DEPTH
 from so3_interp.ros.messages import (distance_message, fill_poses, fill_trajectory,
                                      report_message)
 from so3_interp.ros.node import Interpolator, spin
@@ -72,6 +77,13 @@ TARGETS = {'geodesic': 1.1, 'ZYZ best of 32': 1.3, 'ZYZ from the identity (locke
 LOADS = ('alone', 'another client calling a profile',
          'another client calling a profile, locked starts')
 PROFILE = 'load'
+#: The label of the floor row of a load (section 2).
+FLOOR_ROW = 'floor: bare rclpy publisher thread, {load}'
+#: The stream's period (N = 100 samples in 1 s).
+PERIOD = 1.0 / (SAMPLES - 1)
+#: Section 2: the listener tells the node's runs apart by a gap of more than this (s); the
+#: floor stream's runs, and its start after the listener matched, are FLOOR_PAUSE apart.
+NODE_GAP, FLOOR_PAUSE = 0.3, 1.0
 #: The hammer's most calls unanswered at a time.
 IN_FLIGHT = 4
 #: The node's topics of a plan (not the stream) that a floor can publish: type and QoS.
@@ -162,34 +174,49 @@ def serve_floor(namespace: str, parameterization: str, locked: bool, inside: boo
 
 def hammer(namespace: str, seconds: float, locked: bool, rate: float) -> int:
     """
-    Child: call profile PROFILE's service with ordinary requests for ``seconds``.
+    Child: call profile PROFILE's service with ordinary requests until stdin closes.
 
     A call is sent every 1 / ``rate`` s, with at most IN_FLIGHT unanswered: ``rate`` calls a
-    second, or as many as the profile answers.  Prints the calls answered, those lost (no
-    answer of N poses) and the seconds, as JSON.
+    second, or as many as the profile answers; ``seconds`` is the most it runs.  Prints
+    'ready' after the first response, then at the end, as JSON, the time.perf_counter() of
+    every answer (a plan of N poses) and of every lost call (another answer, or none 10 s
+    after the end), and the seconds from the first call to the end.
     """
     rclpy.init()
     client = Client('hammer')
     service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/{PROFILE}/interpolate')
-    calls, lost, elapsed = 0, 0, 0.0
+    closed = threading.Event()
+
+    def wait_for_eof() -> None:
+        sys.stdin.read()
+        closed.set()
+
+    threading.Thread(target=wait_for_eof, daemon=True).start()
+    answered: List[float] = []
+    lost: List[float] = []
     pending: List[Any] = []
+    elapsed = 0.0
     try:
         if not service.wait_for_service(timeout_sec=30.0):
             return 1
         requests = itertools.cycle(pairs(200, locked, seed=11))
-        start = due = time.monotonic()
+        start = due = time.perf_counter()
         end = start + seconds
-        while time.monotonic() < end or pending:
+        while True:
             for future in [f for f in pending if f.done()]:
                 pending.remove(future)
                 response = future.result()
-                if response is not None and len(response.plan.poses) == SAMPLES:
-                    calls += 1
-                else:
-                    lost += 1
-            now = time.monotonic()
+                ok = response is not None and len(response.plan.poses) == SAMPLES
+                (answered if ok else lost).append(time.perf_counter())
+                if len(answered) + len(lost) == 1:
+                    print('ready', flush=True)
+            now = time.perf_counter()
+            if end > now and closed.is_set():
+                end = now
+            if now >= end and not pending:
+                break
             if now > end + 10.0:  # unanswered for 10 s after the end
-                lost += len(pending)
+                lost += [now] * len(pending)
                 for future in pending:
                     service.remove_pending_request(future)
                 break
@@ -199,11 +226,11 @@ def hammer(namespace: str, seconds: float, locked: bool, rate: float) -> int:
             else:
                 wait = due - now if now < end and len(pending) < IN_FLIGHT else 0.01
                 client.executor.spin_once(timeout_sec=max(min(wait, 0.01), 0.0))
-        elapsed = time.monotonic() - start
+        elapsed = time.perf_counter() - start
     finally:
         client.close()
         rclpy.try_shutdown()
-    print(json.dumps({'calls': calls, 'lost': lost, 'seconds': elapsed}), flush=True)
+    print(json.dumps({'answered': answered, 'lost': lost, 'seconds': elapsed}), flush=True)
     return 0
 
 
@@ -257,19 +284,21 @@ def round_trips(mode: str, calls: int, warmup: int, inside: bool) -> Dict[str, L
     return times
 
 
-def listen(topic: str, runs: int, seconds: float, pause: float = 0.3) -> int:
+def listen(topic: str, runs: int, seconds: float, pause: float) -> int:
     """
     Child: record when the samples of ``topic`` arrive; print them, one list per run, as JSON.
 
     Prints 'ready' once a publisher matched, then waits for ``runs`` * N samples or
-    ``seconds``; runs are told apart by a gap of more than ``pause`` seconds.
+    ``seconds``; runs are told apart by a gap of more than ``pause`` seconds.  The times are
+    time.perf_counter()'s.
     """
     rclpy.init()
     client = Client('bench_listener')
     arrivals: List[float] = []
     try:
         subscription = client.node.create_subscription(
-            QuaternionStamped, topic, lambda _m: arrivals.append(time.perf_counter()), 1000)
+            QuaternionStamped, topic, lambda _m: arrivals.append(time.perf_counter()),
+            STREAM_DEPTH)
         if not client.wait(lambda: subscription.get_publisher_count() > 0, 30.0):
             return 1
         print('ready', flush=True)
@@ -283,57 +312,145 @@ def listen(topic: str, runs: int, seconds: float, pause: float = 0.3) -> int:
     return 0
 
 
-def stream_runs(runs: int, load: str, rate: float) -> Tuple[List[List[float]], str]:
+def floor_stream(namespace: str, runs: int, pause: float) -> int:
     """
-    Arrival times of the realtime stream (N = 100, 1 s), alone or beside a hammer.
+    Child: a bare rclpy publisher thread, ``runs`` runs of N = 100 samples at 1/99 s.
+
+    Precomputed QuaternionStamped on ~/orientation (the node's QoS), from ``pause`` seconds
+    after the first subscriber on, ``pause`` apart; the executor spins, idle, in the main
+    thread.
+    """
+    rclpy.init()
+    node = Node('floor_stream', namespace=namespace)
+    publisher = node.create_publisher(QuaternionStamped, '~/orientation', STREAM_DEPTH)
+    messages = [QuaternionStamped(header=Header(frame_id='map')) for _ in range(SAMPLES)]
+    done = threading.Event()
+
+    def run() -> None:
+        try:
+            deadline = time.monotonic() + 30.0
+            while not publisher.get_subscription_count() and time.monotonic() < deadline:
+                time.sleep(0.01)
+            time.sleep(pause)
+            for _ in range(runs):
+                start = time.perf_counter()
+                for index, message in enumerate(messages):
+                    delay = start + index * PERIOD - time.perf_counter()
+                    if delay > 0:
+                        time.sleep(delay)
+                    publisher.publish(message)
+                time.sleep(pause)
+        finally:
+            done.set()
+
+    thread = threading.Thread(target=run, daemon=True)
+    thread.start()
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        while not done.is_set() and executor.context.ok():
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def start_listener(topic: str, runs: int, seconds: float, pause: float) -> subprocess.Popen:
+    """Start :func:`listen` in a process of its own (this script); its stdout piped."""
+    return subprocess.Popen([sys.executable, __file__, '--listen', topic, '--runs', str(runs),
+                             '--seconds', str(seconds), '--pause', str(pause)],
+                            stdout=subprocess.PIPE, stdin=subprocess.DEVNULL, text=True)
+
+
+def floor_stream_runs(namespace: str, runs: int, pause: float) -> List[List[float]]:
+    """
+    Run :func:`floor_stream` to a listener of its own, each a process; return the arrivals.
+
+    Both are processes of this script, ``namespace`` theirs; the runs are ``pause`` apart.
+    Every child is stopped at the end.
+    """
+    listener = start_listener(f'{namespace}/floor_stream/orientation', runs,
+                              (pause + 1.5) * runs + 30.0, pause / 2)
+    children = [listener]
+    try:
+        children.append(subprocess.Popen(
+            [sys.executable, __file__, '--floor-stream', namespace, '--runs', str(runs),
+             '--pause', str(pause)], stdin=subprocess.DEVNULL))
+        ready(listener, 'the floor listener')
+        return last_json(listener, 'the floor listener', (pause + 1.5) * runs + 90.0)
+    finally:
+        for child in reversed(children):
+            stop(child)
+
+
+def hammer_rate(figures: Dict[str, Any], runs: List[List[float]]) -> str:
+    """Return the hammer's answers a second while ``runs`` ran, first to last arrival."""
+    arrivals = [t for run in runs for t in run]
+    if len(arrivals) < 2:
+        return '-'
+    first, last = min(arrivals), max(arrivals)
+    calls = sum(first <= t <= last for t in figures['answered'])
+    lost = sum(first <= t <= last for t in figures['lost'])
+    return f'{calls / (last - first):.0f}' + (f' ({lost} calls lost)' if lost else '')
+
+
+def stream_runs(runs: int, load: str, rate: float) -> Dict[str, Tuple[List[List[float]], str]]:
+    """
+    Arrival times of the realtime stream (N = 100, 1 s), alone or beside a hammer; its floor.
 
     ``load`` is one of LOADS: no hammer, or one calling the node's profile PROFILE with
-    regular or locked requests, at most ``rate`` a second.  Returns the runs' arrival times
-    and the hammer's calls a second ('-' alone).
+    regular or locked requests, at most ``rate`` a second.  Returns, for 'node' and, beside a
+    hammer, 'floor' (:func:`floor_stream_runs`, measured after the node's runs while the same
+    hammer keeps calling the node), the runs' arrival times and the hammer's answers a second
+    while they ran ('-' alone).  Every child is stopped at the end.
 
     The listener is a process of its own, not the caller: in the caller, the response (100
     PoseStamped to deserialize) would delay the first samples.
     """
     namespace = f'/bench_stream_{os.getpid()}_{LOADS.index(load)}'
-    node = start_node(namespace, 'parameterization:=ZYZ', f'samples:={SAMPLES}',
-                      'duration:=1.0', 'stream:=realtime', f'profiles:=[{PROFILE}]',
-                      f'{PROFILE}.parameterization:=ZYZ', f'{PROFILE}.stream:=off')
-    listener = subprocess.Popen([sys.executable, __file__, '--listen', namespace,
-                                 '--runs', str(runs), '--seconds', str(1.5 * runs + 10.0)],
-                                stdout=subprocess.PIPE, text=True)
-    children = [listener]
+    children = [start_node(namespace, 'parameterization:=ZYZ', f'samples:={SAMPLES}',
+                           'duration:=1.0', 'stream:=realtime', f'profiles:=[{PROFILE}]',
+                           f'{PROFILE}.parameterization:=ZYZ', f'{PROFILE}.stream:=off')]
     client = Client('bench_stream')
-    rate_text = '-'
+    result: Dict[str, Tuple[List[List[float]], str]] = {}
     try:
+        listener = start_listener(f'{namespace}/so3_interp/orientation', runs,
+                                  1.5 * runs + 10.0, NODE_GAP)
+        children.append(listener)
         service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/interpolate')
-        if not service.wait_for_service(timeout_sec=30.0) or \
-                listener.stdout.readline().strip() != 'ready':
-            raise SystemExit('the node or the listener did not come up')
+        if not service.wait_for_service(timeout_sec=30.0):
+            raise SystemExit('the node did not come up')
+        ready(listener, 'the listener')
+        hammering = None
         if load != 'alone':
-            children.append(subprocess.Popen(
+            hammering = subprocess.Popen(
                 [sys.executable, __file__, '--hammer', namespace, '--seconds',
-                 str(1.5 * runs + 3.0), '--hammer-rate', str(rate)]
-                + (['--locked'] if load == LOADS[2] else []), stdout=subprocess.PIPE, text=True))
-            time.sleep(2.0)  # the hammer's start-up and its first calls
+                 str((1.5 + FLOOR_PAUSE + 1.0) * runs + 180.0), '--hammer-rate', str(rate)]
+                + (['--locked'] if load == LOADS[2] else []), stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE, text=True)
+            children.append(hammering)
+            ready(hammering, 'the hammer')
+            time.sleep(1.0)  # the hammer's first calls
         for request in pairs(runs, False, seed=3):
             if client.call(service, request) is None:
                 raise SystemExit('the stream request got no answer')
             client.wait(lambda: False, 1.5)  # the stream, and a pause
-        result = json.loads(listener.communicate(timeout=60.0)[0])
-        if load != 'alone':
-            out = children[1].communicate(timeout=60.0)[0].strip().splitlines()
-            figures = json.loads(out[-1]) if out else {}
-            if not figures.get('seconds'):
-                raise SystemExit(f'the hammer failed: {out}')
-            rate_text = f'{figures["calls"] / figures["seconds"]:.0f}'
-            if figures['lost']:
-                rate_text += f' ({figures["lost"]} calls lost)'
+        node_runs = last_json(listener, 'the listener', 60.0)
+        if hammering is None:
+            result['node'] = (node_runs, '-')
+        else:
+            floor_runs = floor_stream_runs(f'{namespace}_floor', runs, FLOOR_PAUSE)
+            figures = last_json(hammering, 'the hammer', 60.0)  # closes its stdin: it ends
+            result['node'] = (node_runs, hammer_rate(figures, node_runs))
+            result['floor'] = (floor_runs, hammer_rate(figures, floor_runs))
     finally:
         client.close()
-        for child in children:
+        for child in reversed(children):
             stop(child)
-        stop(node)
-    return result, rate_text
+    return result
 
 
 def profile(calls: int) -> None:
@@ -414,8 +531,10 @@ def main() -> int:
                         help='smoke sizes: 20 calls after 5, 1 stream run, 1 signal try')
     parser.add_argument('--floor', metavar='NAMESPACE', help=argparse.SUPPRESS)
     parser.add_argument('--hammer', metavar='NAMESPACE', help=argparse.SUPPRESS)
-    parser.add_argument('--listen', metavar='NAMESPACE', help=argparse.SUPPRESS)
+    parser.add_argument('--listen', metavar='TOPIC', help=argparse.SUPPRESS)
+    parser.add_argument('--floor-stream', metavar='NAMESPACE', help=argparse.SUPPRESS)
     parser.add_argument('--runs', type=int, help=argparse.SUPPRESS)
+    parser.add_argument('--pause', type=float, help=argparse.SUPPRESS)
     parser.add_argument('--parameterization', help=argparse.SUPPRESS)
     parser.add_argument('--locked', action='store_true', help=argparse.SUPPRESS)
     parser.add_argument('--seconds', type=float, help=argparse.SUPPRESS)
@@ -426,7 +545,9 @@ def main() -> int:
     if args.hammer:
         return hammer(args.hammer, args.seconds, args.locked, args.hammer_rate)
     if args.listen:
-        return listen(f'{args.listen}/so3_interp/orientation', args.runs, args.seconds)
+        return listen(args.listen, args.runs, args.seconds, args.pause)
+    if args.floor_stream:
+        return floor_stream(args.floor_stream, args.runs, args.pause)
     if args.quick:
         args.calls, args.warmup, args.streams, args.signal_tries = 20, 5, 1, 1
     rclpy.init()
@@ -453,24 +574,33 @@ def main() -> int:
         if args.profile:
             profile(args.calls)
         if args.streams:
-            period = 1.0 / (SAMPLES - 1)
             print(f'\n2. Realtime stream, N = {SAMPLES}, duration 1 s, {args.streams} runs; '
-                  f'jitter |gap - {period * 1e3:.2f} ms|, target p99 <= 2 ms; the hammer calls '
+                  f'jitter |gap - {PERIOD * 1e3:.2f} ms|, target p99 <= 2 ms; the hammer calls '
                   f'profile {PROFILE} (ZYZ best of 32, N = {SAMPLES}), sending '
-                  f'{args.hammer_rate:g} calls/s, at most {IN_FLIGHT} unanswered\n')
-            print('| load | hammer calls/s | samples received | jitter p50 ms | p99 ms | max ms '
-                  '| |')
+                  f'{args.hammer_rate:g} calls/s, at most {IN_FLIGHT} unanswered.  Each floor '
+                  'row: a bare rclpy publisher thread in a process of its own, to a listener of '
+                  'its own, while the same hammer calls the node: the machine under that '
+                  'load\n')
+            print('| load | hammer calls/s while it streamed | samples received | jitter p50 ms '
+                  '| p99 ms | max ms | |')
             print('|---|---|---|---|---|---|---|')
             for load in LOADS:
-                runs, rate = stream_runs(args.streams, load, args.hammer_rate)
-                jitter = [abs(gap - period) for run in runs for gap in np.diff(run).tolist()]
-                got = ', '.join(str(len(run)) for run in runs)
-                p99 = percentile(jitter, 99)
-                met = p99 <= 2e-3 and all(len(run) == SAMPLES for run in runs)
-                print(f'| {load} | {rate} | {got} of '
-                      f'{SAMPLES} each | {percentile(jitter, 50) * 1e3:.3f} | {p99 * 1e3:.3f} | '
-                      f'{max(jitter) * 1e3:.3f} | {"met" if met else "**not met**"} |',
-                      flush=True)
+                for stream, (runs, rate) in stream_runs(args.streams, load,
+                                                        args.hammer_rate).items():
+                    jitter = [abs(gap - PERIOD) for run in runs for gap in np.diff(run).tolist()]
+                    got = ', '.join(str(len(run)) for run in runs)
+                    p99 = percentile(jitter, 99) if jitter else float('inf')
+                    met = p99 <= 2e-3 and len(runs) == args.streams and \
+                        all(len(run) == SAMPLES for run in runs)
+                    if stream == 'floor':
+                        mark = '(floor)'
+                    else:
+                        mark = 'met' if met else '**not met**'
+                    jitters = [f'{percentile(jitter, 50) * 1e3:.3f}', f'{p99 * 1e3:.3f}',
+                               f'{max(jitter) * 1e3:.3f}'] if jitter else ['-', 'inf', '-']
+                    print(f'| {FLOOR_ROW.format(load=load) if stream == "floor" else load} | '
+                          f'{rate} | {got} of {SAMPLES} each | {" | ".join(jitters)} | {mark} |',
+                          flush=True)
         if args.signal_tries:
             print('\n3. Signals: fresh nodes, one call each, then the signal\n')
             print('| signal | tries | status 0, no traceback | exit s p50 | max | failures |')

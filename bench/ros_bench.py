@@ -1,11 +1,14 @@
 """
 What the node benchmarks share: DDS on loopback, the node in its own process, a client.
 
+Also the reading of a child's 'ready' line and of the JSON it prints last.
+
 Importing this module sets the environment (before rclpy loads; children inherit it) and puts
 the repository first on sys.path (through ``common``), so the node and the planner are this
 tree's.
 """
 
+import json
 import os
 from pathlib import Path
 import subprocess
@@ -47,6 +50,20 @@ def stop(process: subprocess.Popen) -> None:
     except subprocess.TimeoutExpired:
         process.kill()
         process.wait()
+
+
+def ready(process: subprocess.Popen, what: str) -> None:
+    """Wait for a child's 'ready' line on its piped stdout."""
+    if process.stdout.readline().strip() != 'ready':
+        raise SystemExit(f'{what} did not come up (status {process.poll()})')
+
+
+def last_json(process: subprocess.Popen, what: str, timeout: float):
+    """Wait for a child to end (its stdin closed, if piped); return its last line's JSON."""
+    out = process.communicate(timeout=timeout)[0].strip().splitlines()
+    if process.returncode != 0 or not out:
+        raise SystemExit(f'{what} failed (status {process.returncode})')
+    return json.loads(out[-1])
 
 
 def rss_kb(pid: int, field: str = 'VmRSS') -> int:
