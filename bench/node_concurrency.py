@@ -149,7 +149,7 @@ def big_loop(service_name: str, samples: int) -> int:
     times: List[float] = []
     began = time.perf_counter()
     try:
-        if not service.wait_for_service(timeout_sec=60.0):
+        if not client.connect(service, 60.0):
             return 1
         began = time.perf_counter()
         for request in itertools.cycle(pairs(20, False, seed=5)):
@@ -222,7 +222,7 @@ def section_a(args) -> Dict[str, Dict[str, List[float]]]:
                                    getattr(message, 'data', None) or ())
                 subscriptions.append(client.node.create_subscription(
                     msg_type, f'{namespace}/{server}/{topic}', record, qos))
-            if not services[name].wait_for_service(timeout_sec=60.0):
+            if not client.connect(services[name], 60.0):
                 raise SystemExit(f'{name} did not come up')
             times[name] = {'response': [], 'all': []}
         if not client.wait(lambda: all(s.get_publisher_count() for s in subscriptions), 30.0):
@@ -285,7 +285,7 @@ def section_b(args, stream: str) -> List[float]:
     times = []
     try:
         service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/interpolate')
-        if not service.wait_for_service(timeout_sec=60.0):
+        if not client.connect(service, 60.0):
             raise SystemExit('(b) the node did not come up')
         for request in pairs(args.warmup + args.calls, False, seed=17):
             start = time.perf_counter()
@@ -368,7 +368,7 @@ def small_calls(namespace: str, server: str, seconds: float, rate: float) -> Dic
         parameters = client.node.create_client(GetParameters,
                                                f'{namespace}/{server}/get_parameters')
         for service in (plans, parameters):
-            if not service.wait_for_service(timeout_sec=60.0):
+            if not client.connect(service, 60.0):
                 raise SystemExit(f'(c) {service.srv_name} did not come up')
         end = time.monotonic() + seconds
         for request in itertools.cycle(pairs(50, False, seed=19)):
@@ -402,7 +402,7 @@ def stream_runs(namespace: str, runs: int) -> List[List[float]]:
     client = Client('bench_stream')
     try:
         service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/interpolate')
-        if not service.wait_for_service(timeout_sec=60.0):
+        if not client.connect(service, 60.0):
             raise SystemExit('(d) the node did not come up')
         ready(listener, '(d) the listener')
         for request in pairs(runs, False, seed=3):

@@ -197,7 +197,7 @@ def hammer(namespace: str, seconds: float, locked: bool, rate: float) -> int:
     pending: List[Any] = []
     elapsed = 0.0
     try:
-        if not service.wait_for_service(timeout_sec=30.0):
+        if not client.connect(service, 30.0):
             return 1
         requests = itertools.cycle(pairs(200, locked, seed=11))
         start = due = time.perf_counter()
@@ -259,7 +259,7 @@ def round_trips(mode: str, calls: int, warmup: int, inside: bool) -> Dict[str, L
                     received[name][topic] += 1
                 client.node.create_subscription(
                     msg_type, f'{namespace}/{server}/{topic}', count, qos)
-            if not services[name].wait_for_service(timeout_sec=30.0):
+            if not client.connect(services[name], 30.0):
                 raise SystemExit(f'{name} did not come up')
         times = {name: [] for name in servers}
         for i, request in enumerate(pairs(warmup + calls, locked)):
@@ -421,7 +421,7 @@ def stream_runs(runs: int, load: str, rate: float) -> Dict[str, Tuple[List[List[
                                   1.5 * runs + 10.0, NODE_GAP)
         children.append(listener)
         service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/interpolate')
-        if not service.wait_for_service(timeout_sec=30.0):
+        if not client.connect(service, 30.0):
             raise SystemExit('the node did not come up')
         ready(listener, 'the listener')
         hammering = None
@@ -495,7 +495,7 @@ def signal_exits(tries: int) -> None:
             try:
                 service = client.node.create_client(
                     GetPlan, f'{namespace}/so3_interp/interpolate')
-                up = service.wait_for_service(timeout_sec=30.0) and client.call(
+                up = client.connect(service, 30.0) and client.call(
                     service, pairs(1, False)[0]) is not None
             finally:
                 client.close()

@@ -49,8 +49,8 @@ import time
 from typing import Any, Dict, List, Optional, Tuple
 
 # First: ros_bench sets the environment before rclpy loads.
-from ros_bench import (Client, quaternion_request, random_quaternions, rss_kb, start_node,
-                       stop)
+from ros_bench import (Client, quaternion_request, random_quaternions, rss_kb, SETTLE,
+                       start_node, stop)
 
 from nav_msgs.srv import GetPlan  # noqa: I100
 import numpy as np
@@ -183,6 +183,7 @@ class Soak:
                    for c in clients):
             stop(self.process)
             raise SystemExit('the node did not come up')
+        self.client.wait(lambda: False, SETTLE)  # see ros_bench.Client.connect
 
     def values(self, channel: str) -> Dict[str, Any]:
         """Return the parameters the soak expects of ``channel`` ('' the node's own)."""

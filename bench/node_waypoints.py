@@ -63,7 +63,7 @@ def round_trips(parameterization: str, calls: int, waypoints: int,
                                             (time.perf_counter(), message)), LATCHED)
         service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/interpolate')
         publisher = client.node.create_publisher(Path, f'{namespace}/so3_interp/waypoints', 10)
-        if not service.wait_for_service(timeout_sec=30.0):
+        if not client.connect(service, 30.0):
             raise SystemExit('the node did not come up')
         if not client.wait(lambda: publisher.get_subscription_count() > 0, 30.0):
             raise SystemExit('the node does not subscribe to ~/waypoints')

@@ -26,6 +26,8 @@ import numpy as np  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 
+#: Seconds between seeing a service and calling it (see Client.connect).
+SETTLE = 1.0
 #: The node's main(), the entry point of `ros2 run so3_interp interpolator` and so3-interp-node.
 NODE_CODE = 'import sys; from so3_interp.ros.node import main; sys.exit(main())'
 
@@ -111,6 +113,18 @@ class Client:
         while not done() and time.perf_counter() < deadline:
             self.executor.spin_once(timeout_sec=min(0.1, timeout))
         return done()
+
+    def connect(self, client, timeout: float) -> bool:
+        """
+        Wait for ``client``'s service, then SETTLE seconds more; return whether it came up.
+
+        A service is seen before its response writer has matched this client's reader, and
+        rmw_fastrtps then drops the first response ("failed to send response (timeout)").
+        """
+        if not client.wait_for_service(timeout_sec=timeout):
+            return False
+        self.wait(lambda: False, SETTLE)
+        return True
 
     def call(self, client, request, timeout: float = 10.0) -> Optional[object]:
         """Call a service; return its response, or None after ``timeout`` seconds."""
