@@ -50,12 +50,12 @@ import json
 import os
 import subprocess
 import sys
-import threading
 import time
 from typing import Dict, List, Optional
 
 # First: ros_bench sets the environment before rclpy loads.
-from ros_bench import Client, last_json, ready, rss_kb, start_node, stop
+from ros_bench import (Client, last_json, ready, rss_kb, serve, start_node, stdin_closed,
+                       stop)
 
 from common import machine, percentile, verdict  # noqa: I100
 
@@ -67,13 +67,13 @@ import numpy as np
 from rcl_interfaces.srv import GetParameters
 import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message, serialize_message
 from so3_interp.planner import plan, PLAN_PARAMETERIZATIONS, PlanRequest
 from so3_interp.ros.channel import STREAM_DEPTH
-from so3_interp.ros.node import Interpolator, spin, SWITCH_INTERVAL
+from so3_interp.ros.node import Interpolator, SWITCH_INTERVAL
 
 #: Section (a)'s topics whose message each call must bring: all but the stream's.
 PLAN_TOPICS = ('path', 'trajectory', 'distance', 'report')
@@ -117,16 +117,7 @@ def serve_floor(namespace: str, shape: str, samples: int, parameterization: str)
                       False, group)
         for topic, msg_type in STREAM_TOPICS.items():
             node.create_publisher(msg_type, prefix + topic, STREAM_DEPTH, callback_group=group)
-    executor = MultiThreadedExecutor(num_threads=len(channels) + 1)
-    executor.add_node(node)
-    try:
-        spin(executor)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return serve(node, MultiThreadedExecutor(num_threads=len(channels) + 1))
 
 
 def big_loop(service_name: str, samples: int) -> int:
@@ -139,13 +130,7 @@ def big_loop(service_name: str, samples: int) -> int:
     rclpy.init()
     client = Client('big_loop')
     service = client.node.create_client(GetPlan, service_name)
-    done = threading.Event()
-
-    def wait_for_eof() -> None:
-        sys.stdin.read()
-        done.set()
-
-    threading.Thread(target=wait_for_eof, daemon=True).start()
+    done = stdin_closed()
     times: List[float] = []
     began = time.perf_counter()
     try:

@@ -47,7 +47,7 @@ from typing import Any, Dict, List, Sequence, Tuple
 
 # First: ros_bench sets the environment before rclpy loads.
 from ros_bench import (Client, last_json, quaternion_request, random_quaternions, ready,
-                       rss_kb, start_node, stop)
+                       rss_kb, serve, start_node, stdin_closed, stop)
 
 from common import percentile  # noqa: I100
 
@@ -56,14 +56,14 @@ from geometry_msgs.msg import PoseArray, QuaternionStamped
 from nav_msgs.srv import GetPlan
 import numpy as np
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from so3_interp.planner import plan, PlanRequest
 from so3_interp.ros.channel import LATCHED, STREAM_DEPTH
 from so3_interp.ros.messages import (distance_message, fill_poses, fill_trajectory,
                                      report_message)
-from so3_interp.ros.node import Interpolator, spin
+from so3_interp.ros.node import Interpolator
 from std_msgs.msg import Float64MultiArray, Header
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
@@ -160,16 +160,7 @@ def serve_floor(namespace: str, parameterization: str, locked: bool, inside: boo
     node = Node('floor', namespace=namespace)
     floor_channel(node, '~/', *floor_messages(parameterization, locked, SAMPLES, TOPICS),
                   inside)
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        spin(executor)  # as the node's main() does
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return serve(node, SingleThreadedExecutor())
 
 
 def hammer(namespace: str, seconds: float, locked: bool, rate: float) -> int:
@@ -185,13 +176,7 @@ def hammer(namespace: str, seconds: float, locked: bool, rate: float) -> int:
     rclpy.init()
     client = Client('hammer')
     service = client.node.create_client(GetPlan, f'{namespace}/so3_interp/{PROFILE}/interpolate')
-    closed = threading.Event()
-
-    def wait_for_eof() -> None:
-        sys.stdin.read()
-        closed.set()
-
-    threading.Thread(target=wait_for_eof, daemon=True).start()
+    closed = stdin_closed()
     answered: List[float] = []
     lost: List[float] = []
     pending: List[Any] = []
@@ -324,7 +309,6 @@ def floor_stream(namespace: str, runs: int, pause: float) -> int:
     node = Node('floor_stream', namespace=namespace)
     publisher = node.create_publisher(QuaternionStamped, '~/orientation', STREAM_DEPTH)
     messages = [QuaternionStamped(header=Header(frame_id='map')) for _ in range(SAMPLES)]
-    done = threading.Event()
 
     def run() -> None:
         try:
@@ -341,21 +325,10 @@ def floor_stream(namespace: str, runs: int, pause: float) -> int:
                     publisher.publish(message)
                 time.sleep(pause)
         finally:
-            done.set()
+            rclpy.try_shutdown()  # ends serve()
 
-    thread = threading.Thread(target=run, daemon=True)
-    thread.start()
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        while not done.is_set() and executor.context.ok():
-            executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    threading.Thread(target=run, daemon=True).start()
+    return serve(node, SingleThreadedExecutor())
 
 
 def start_listener(topic: str, runs: int, seconds: float, pause: float) -> subprocess.Popen:

@@ -13,6 +13,7 @@ import os
 from pathlib import Path
 import subprocess
 import sys
+import threading
 import time
 from typing import Callable, Optional, Sequence
 
@@ -23,13 +24,45 @@ os.environ.update(local_ros_environment(ROOT, os.getpid(), os.environ))
 
 from nav_msgs.srv import GetPlan  # noqa: E402, I100
 import numpy as np  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+import rclpy  # noqa: E402
+from rclpy.executors import (Executor, ExternalShutdownException,  # noqa: E402
+                             SingleThreadedExecutor)
 from rclpy.node import Node  # noqa: E402
+from so3_interp.ros.node import spin  # noqa: E402
 
 #: Seconds between seeing a service and calling it (see Client.connect).
 SETTLE = 1.0
 #: The node's main(), the entry point of `ros2 run so3_interp interpolator` and so3-interp-node.
 NODE_CODE = 'import sys; from so3_interp.ros.node import main; sys.exit(main())'
+
+
+def serve(node: Node, executor: Executor) -> int:
+    """
+    Child: spin ``node`` as the node's main() does until its context is shut down, then end.
+
+    Ctrl-C, SIGTERM (a parent's stop()) or ``rclpy.try_shutdown()`` from a thread end it.
+    """
+    executor.add_node(node)
+    try:
+        spin(executor)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def stdin_closed() -> threading.Event:
+    """Return an event set when standard input closes: how a parent ends a child's loop."""
+    closed = threading.Event()
+
+    def wait_for_eof() -> None:
+        sys.stdin.read()
+        closed.set()
+
+    threading.Thread(target=wait_for_eof, daemon=True).start()
+    return closed
 
 
 def start_node(namespace: str, *parameters: str, capture: bool = False) -> subprocess.Popen:

@@ -9,8 +9,8 @@ nor the quick callbacks of other channels.  Callback groups keep their meaning: 
 exclusive group's callbacks never run at once, wherever they run.
 """
 
-from concurrent.futures import ThreadPoolExecutor, wait
-from typing import Any, Callable, List, Optional
+from concurrent.futures import Future, ThreadPoolExecutor, wait
+from typing import Any, Callable, List, Optional, Tuple
 
 from rclpy.context import Context
 from rclpy.executors import (ConditionReachedException, Executor, ShutdownException,
@@ -26,8 +26,7 @@ class HandoffExecutor(Executor):
         super().__init__(context=context)
         self._slow = slow
         self._pool = ThreadPoolExecutor(threads, thread_name_prefix='so3_interp')
-        self._handed: List[Task] = []
-        self._running: list = []  # the pool's futures of the handed tasks
+        self._handed: List[Tuple[Future, Task]] = []  # the pool's future of each task
 
     def spin_once(self, timeout_sec: Optional[float] = None) -> None:
         """Wait up to ``timeout_sec`` for one ready callback and run it, or hand it off."""
@@ -37,14 +36,13 @@ class HandoffExecutor(Executor):
             pass
         else:
             if self._slow(entity):
-                self._running.append(self._pool.submit(handler))
-                self._handed.append(handler)
+                self._handed.append((self._pool.submit(handler), handler))
             else:
                 handler()
                 handler.result()  # raises what the callback raised
-        self._running = [future for future in self._running if not future.done()]
-        for task in [task for task in self._handed if task.done()]:
-            self._handed.remove(task)
+        ended = [pair for pair in self._handed if pair[0].done()]
+        self._handed = [pair for pair in self._handed if not pair[0].done()]
+        for _, task in ended:
             task.result()
 
     def finish(self, timeout_sec: float) -> None:
@@ -54,8 +52,8 @@ class HandoffExecutor(Executor):
         A callback cut short by the shutdown raises where its response can no longer be sent;
         that is the shutdown's doing, and is dropped here.
         """
-        wait(self._running, timeout=timeout_sec)
-        for task in self._handed:
+        wait([future for future, _ in self._handed], timeout=timeout_sec)
+        for _, task in self._handed:
             if task.done():
                 task.exception()
         self._pool.shutdown(wait=False)

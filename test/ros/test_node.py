@@ -144,11 +144,15 @@ class Harness:
                 node.destroy_node()
 
 
+def namespace_of(prefix: str, test) -> str:
+    """Return a namespace of this process and ``test``'s own, its name made a valid one."""
+    name = f'/{prefix}_{os.getpid()}_{test.node.name}'
+    return ''.join(c if c.isalnum() or c in '/_' else '_' for c in name)
+
+
 @pytest.fixture
 def ros(context, request):
-    namespace = f'/test_{os.getpid()}_{request.node.name.replace("[", "_").strip("]")}'
-    harness = Harness(context, ''.join(c if c.isalnum() or c in '/_' else '_'
-                                       for c in namespace))
+    harness = Harness(context, namespace_of('test', request))
     yield harness
     harness.close()
 

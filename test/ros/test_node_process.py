@@ -30,8 +30,9 @@ from rclpy.node import Node  # noqa: E402
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
 from so3_interp.planner import plan, PlanRequest  # noqa: E402
 from std_msgs.msg import Float64MultiArray  # noqa: E402
-from test_node import (Harness, LATCHED, quaternion, report_values, request,  # noqa: E402
-                       same_rotation, stamp_ns, THESIS_GOAL, THESIS_START, zyz_degrees)
+from test_node import (Harness, LATCHED, namespace_of, quaternion,  # noqa: E402
+                       report_values, request, same_rotation, stamp_ns, THESIS_GOAL,
+                       THESIS_START, zyz_degrees)
 from test_node_waypoints import (check_every_topic, expected_plan, path_message,  # noqa: E402
                                  Topics)
 from trajectory_msgs.msg import MultiDOFJointTrajectory  # noqa: E402
@@ -105,18 +106,13 @@ class Client(Harness):
         return super().call(message)
 
 
-def namespace_of(test) -> str:
-    name = f'/proc_{os.getpid()}_{test.node.name}'
-    return ''.join(c if c.isalnum() or c in '/_' else '_' for c in name)
-
-
 @pytest.fixture
 def start_node(context, request):
     """Start the node with ROS arguments; return a client connected to it."""
     started: List[Tuple[subprocess.Popen, Client]] = []
 
     def start(*arguments: str) -> Client:
-        namespace = namespace_of(request)
+        namespace = namespace_of('proc', request)
         process = run_node(namespace, *arguments)
         client = Client(context, namespace)
         started.append((process, client))
@@ -251,6 +247,18 @@ def test_stream_runs_beside_planned_requests_and_a_served_one_preempts_it(start_
 
 # --- shutdown ----------------------------------------------------------------------------
 
+def signal_cleanly(process: subprocess.Popen, signum: int, when: str = '') -> None:
+    """Send ``signum``; assert the node exits with status 0, no traceback, in EXIT_WITHIN."""
+    sent = time.monotonic()
+    process.send_signal(signum)
+    process.wait(timeout=20.0)
+    took = time.monotonic() - sent
+    out, err = finish(process)
+    assert process.returncode == 0, err
+    assert 'Traceback' not in out + err, err
+    assert took <= EXIT_WITHIN, f'{signal.Signals(signum).name}{when}: exit took {took:.2f} s'
+
+
 @pytest.mark.parametrize('signum', [signal.SIGINT, signal.SIGTERM])
 def test_signal_ends_the_node_cleanly(context, signum):
     namespace = f'/proc_signal_{os.getpid()}_{int(signum)}'
@@ -264,14 +272,7 @@ def test_signal_ends_the_node_cleanly(context, signum):
                 assert len(ros.call(request()).plan.poses) == 100
             finally:
                 ros.close()
-            sent = time.monotonic()
-            process.send_signal(signum)
-            process.wait(timeout=20.0)
-            took = time.monotonic() - sent
-            out, err = finish(process)
-            assert process.returncode == 0, err
-            assert 'Traceback' not in out + err
-            assert took <= EXIT_WITHIN, f'{signum.name}: exit took {took:.2f} s'
+            signal_cleanly(process, signum)
     finally:
         for process in processes:
             if process.poll() is None:
@@ -428,14 +429,7 @@ def test_signal_during_a_large_request_or_a_stream_ends_the_node_cleanly(
         else:
             assert len(first_answer(ros, client, request()).plan.poses) == 1000
             assert ros.spin_until(lambda: len(stream) >= 5, timeout=10.0)
-        sent = time.monotonic()
-        process.send_signal(signum)
-        process.wait(timeout=20.0)
-        took = time.monotonic() - sent
-        out, err = finish(process)
-        assert process.returncode == 0, err
-        assert 'Traceback' not in out + err, err
-        assert took <= EXIT_WITHIN, f'{signum.name} during a {busy}: exit took {took:.2f} s'
+        signal_cleanly(process, signum, f' during a {busy}')
         ros.spin_for(0.2)
         if busy == 'large request':
             # Abandoned: no answer, or an empty one sent as the node went down; no report.

@@ -27,8 +27,9 @@ from so3_interp.planner import plan, PlanRequest  # noqa: E402
 from so3_interp.ros.node import Interpolator  # noqa: E402
 from so3_interp.ros.params import PARAMETERS  # noqa: E402
 from std_msgs.msg import Float64MultiArray  # noqa: E402
-from test_node import (Harness, LATCHED, quaternion, report_values, request,  # noqa: E402
-                       stamp_ns, THESIS_GOAL, THESIS_START, zyz_degrees)
+from test_node import (Harness, LATCHED, namespace_of, quaternion,  # noqa: E402
+                       report_values, request, stamp_ns, THESIS_GOAL, THESIS_START,
+                       zyz_degrees)
 from test_node_waypoints import expected_plan, path_message  # noqa: E402
 from trajectory_msgs.msg import MultiDOFJointTrajectory  # noqa: E402
 
@@ -72,9 +73,7 @@ class Profiles(Harness):
 
 @pytest.fixture
 def ros(context, request):
-    namespace = f'/profiles_{os.getpid()}_{request.node.name}'
-    harness = Profiles(context, ''.join(c if c.isalnum() or c in '/_' else '_'
-                                        for c in namespace))
+    harness = Profiles(context, namespace_of('profiles', request))
     yield harness
     harness.close()
 
