@@ -27,6 +27,10 @@ from ..rotations.validation import as_float_array, describe, exact
 MIN_SHARE = 0.05
 #: How far (relative) a duration given with the times may differ from their span.
 SPAN_TOL = 1e-9
+#: The shortest time between two knots (s), a nanosecond as in a ROS stamp: below it the
+#: rates of a segment, which grow as 1 / step (and the spline's alpha as 1 / step^2), stop
+#: being finite long before the step reaches float's smallest numbers.
+MIN_STEP = 1e-9
 
 
 class Grid(NamedTuple):
@@ -55,7 +59,18 @@ def check_times(times, waypoints: int, name: str = 'times') -> np.ndarray:
     shifted = raw - raw[0]
     if np.any(np.diff(shifted) <= 0):
         raise ValueError(f'{name} must be strictly increasing, got {describe(raw)}')
+    check_steps(shifted, name)
     return shifted
+
+
+def check_steps(times: np.ndarray, name: str = 'times') -> None:
+    """Refuse increasing ``times`` (K,) with two knots closer than MIN_STEP."""
+    steps = np.diff(times)
+    if np.any(steps < MIN_STEP):
+        i = int(np.argmin(steps))
+        raise ValueError(f'{name} must be at least {MIN_STEP:g} s apart, got {name}[{i}] ='
+                         f' {float(times[i])!r} then {name}[{i + 1}] ='
+                         f' {float(times[i + 1])!r}')
 
 
 def check_counts(counts, segments: Optional[int] = None, name: str = 'counts') -> np.ndarray:
@@ -101,6 +116,9 @@ def knot_times(matrices, duration: Optional[float], times=None) -> np.ndarray:
     weights = np.maximum(angles, floor) if floor > 0 else np.ones_like(angles)
     knots = np.concatenate([[0.0], span * np.cumsum(weights) / np.sum(weights)])
     knots[-1] = span  # the sum of the shares may miss it by a rounding step
+    if np.any(np.diff(knots) < MIN_STEP):
+        raise ValueError(f'duration {span!r} is too short for {len(matrices)} waypoints: a'
+                         f' segment would last less than {MIN_STEP:g} s')
     return knots
 
 

@@ -1,23 +1,108 @@
-"""Argument checks shared by the core: every failure is a ValueError naming the argument."""
+"""
+Argument checks shared by every layer: each failure is a ValueError naming the argument.
 
-from typing import Any
+:class:`Number` is the one rule for a single number, used by the API, the command line and
+the node's parameters alike: an int or a float (numpy's too), never a bool or a string,
+finite, and within a documented range; an integer may be given as an integral float.
+"""
+
+from dataclasses import dataclass
+import math
+import numbers
+from typing import Any, Union
 
 import numpy as np
+
+#: The longest description of a value an error message carries.
+DESCRIBE_CHARS = 200
 
 
 def describe(value: Any) -> str:
     """Return a short, single-line description of a value for an error message."""
     if isinstance(value, np.ndarray) and value.size > 12:
         return f'array of shape {value.shape}'
-    text = np.array2string(np.asarray(value), precision=6, separator=', ') \
-        if isinstance(value, (np.ndarray, list, tuple)) else repr(value)
-    return ' '.join(text.split())
+    text = repr(value)
+    if isinstance(value, (np.ndarray, list, tuple)):
+        try:
+            text = np.array2string(np.asarray(value), precision=6, separator=', ')
+        except (TypeError, ValueError, OverflowError):  # ragged, or ints beyond float
+            pass
+    text = ' '.join(text.split())
+    return text if len(text) <= DESCRIBE_CHARS else text[:DESCRIBE_CHARS - 3] + '...'
+
+
+def _is_real(value: Any) -> bool:
+    """Return True for an int or float (Python's or numpy's), False for a bool or anything else."""
+    return (isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+            and not isinstance(value, np.timedelta64))
+
+
+def _text(value: float) -> str:
+    return f'{value:g}'
+
+
+@dataclass(frozen=True)
+class Number:
+    """
+    What one numeric argument accepts: a finite number in [low, high], in words and as a check.
+
+    ``low_open`` excludes ``low``; ``off`` also accepts 0 below ``low`` (0: no limit);
+    ``integer`` asks for an integral value, returned as an int.
+    """
+
+    low: float
+    high: float
+    unit: str = ''  # 'seconds', 'rad/s', ...: how the range is spoken of
+    low_open: bool = False
+    off: bool = False
+    integer: bool = False
+
+    def words(self, scale: float = 1.0, unit: str = '') -> str:
+        """Describe the accepted values, the bounds divided by ``scale`` and in ``unit``."""
+        unit = unit or self.unit
+        kind = 'an integer' if self.integer else (unit or 'a number')
+        span = (f"{'(' if self.low_open else '['}{_text(self.low / scale)},"
+                f' {_text(self.high / scale)}]')
+        text = f'{kind} in {span}' if not self.integer or not unit else \
+            f'{kind} in {span} ({unit})'
+        return text + (', or 0: no limit' if self.off else '')
+
+    def check(self, value: Any, name: str, scale: float = 1.0,
+              unit: str = '') -> Union[int, float]:
+        """
+        Return ``value`` times ``scale`` if it is an accepted number, else raise ValueError.
+
+        ``scale`` converts the caller's unit (degrees at the command line) to the one of the
+        bounds; the message speaks the caller's unit, ``unit``.
+        """
+        wanted = f'{name} must be {self.words(scale, unit)}'
+        if isinstance(value, np.ndarray) and value.shape == ():
+            value = value[()]
+        if not _is_real(value):
+            raise ValueError(f'{wanted}, got {describe(value)}')
+        try:
+            number = float(value) * scale
+        except OverflowError:  # an int beyond float range
+            raise ValueError(f'{wanted}, got an integer of {len(str(abs(int(value))))}'
+                             ' digits') from None
+        if not math.isfinite(number):
+            raise ValueError(f'{wanted}, got {describe(value)}')
+        if self.integer and number != math.floor(number):
+            raise ValueError(f'{wanted}, got {describe(value)}')
+        above = number > self.low if self.low_open else number >= self.low
+        if not ((above and number <= self.high) or (self.off and number == 0)):
+            raise ValueError(f'{wanted}, got {describe(value)}')
+        return int(number) if self.integer else number
 
 
 def as_float_array(value: Any, name: str, trailing: tuple = ()) -> np.ndarray:
     """Convert to a finite float64 array whose last dimensions equal ``trailing``."""
+    if isinstance(value, (str, bytes)):
+        raise ValueError(f'{name} must be numeric, got {describe(value)}')
     try:
         array = np.asarray(value, dtype=np.float64)
+    except OverflowError:  # a Python int beyond float range
+        raise ValueError(f'{name} must be finite, got {describe(value)}') from None
     except (TypeError, ValueError):
         raise ValueError(f'{name} must be numeric, got {describe(value)}') from None
     if array.ndim < len(trailing) or array.shape[array.ndim - len(trailing):] != trailing:
@@ -45,9 +130,5 @@ def choice(value: Any, name: str, allowed: tuple) -> str:
 
 
 def integer(value: Any, name: str, low: int, high: int) -> int:
-    """Return ``value`` as an int if it is an integer in [low, high]."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f'{name} must be an integer in [{low}, {high}], got {value!r}')
-    if not low <= value <= high:
-        raise ValueError(f'{name} must be an integer in [{low}, {high}], got {value!r}')
-    return int(value)
+    """Return ``value`` as an int if it is an integer in [low, high] (:class:`Number`)."""
+    return Number(low, high, integer=True).check(value, name)

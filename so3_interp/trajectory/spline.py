@@ -61,6 +61,7 @@ import numpy as np
 
 from .rates import SERIES_ANGLE
 from ..paths.geodesic import relative_rotation_vector
+from ..paths.waypoints import check_steps
 from ..rotations.matrices import check_rotation
 from ..rotations.validation import as_float_array, describe
 
@@ -189,6 +190,7 @@ def _knot_times(times) -> np.ndarray:
         i = int(np.argmax(steps <= 0))
         raise ValueError(f'times must be strictly increasing, got times[{i}] ='
                          f' {float(times[i])!r} then times[{i + 1}] = {float(times[i + 1])!r}')
+    check_steps(times)
     return times
 
 

@@ -121,7 +121,8 @@ def time_spline(spline: RotationSpline, tau, max_angular_velocity: float = 0.0,
                            np.linalg.norm(refined, axis=-1).max())
     # The stretch is a duration in units of the knots' own span: at least 1, never shorter.
     factor = shortest_duration(float(peaks[0]), float(peaks[1]), 1.0, max_angular_velocity,
-                               max_angular_acceleration)
+                               max_angular_acceleration,
+                               float(spline.times[-1] - spline.times[0]))
     piece = np.clip(np.searchsorted(spline.times, tau, side='right') - 1, 0,
                     spline.times.size - 2)
     # The segment's position line moves uniformly in time between its knots.

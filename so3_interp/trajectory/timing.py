@@ -21,7 +21,7 @@ from typing import Callable, Tuple
 
 import numpy as np
 
-from ..rotations.validation import choice
+from ..rotations.validation import choice, Number
 
 PROFILES = ('linear', 'cubic', 'quintic', 'trapezoidal')
 #: The trapezoid's acceleration (and deceleration) phase, a fraction of T: thirds, so its
@@ -35,8 +35,19 @@ ACCEL_FRACTION = 1.0 / 3.0
 #: candidates (test_timing checks 1e-6 against a uniform grid of 20010 points).
 COARSE_GRID = 257
 LOCAL_GRID = 65
-#: The longest duration accepted (s): one day, a guard against a mistyped unit.
+#: The longest duration accepted (s): one day, a guard against a mistyped unit; a limit that
+#: would need longer is refused too.
 MAX_DURATION = 86400.0
+#: The shortest duration accepted (s): a microsecond keeps every rate of the sharpest path
+#: (about 1e2 rad/s at T = 1) and its acceleration (1e14 rad/s^2 at most) finite.
+MIN_DURATION = 1e-6
+#: The rate limits accepted (rad/s, rad/s^2), besides 0 for none: below MIN_RATE no turn fits
+#: in MAX_DURATION, above MAX_RATE the unit is surely mistyped.
+MIN_RATE = 1e-6
+MAX_RATE = 1e6
+DURATION = Number(MIN_DURATION, MAX_DURATION, 'seconds')
+ANGULAR_VELOCITY = Number(MIN_RATE, MAX_RATE, 'rad/s', off=True)
+ANGULAR_ACCELERATION = Number(MIN_RATE, MAX_RATE, 'rad/s^2', off=True)
 
 Rates = Callable[[np.ndarray], Tuple[np.ndarray, np.ndarray]]
 
@@ -90,18 +101,29 @@ def _corners() -> np.ndarray:
 
 
 def shortest_duration(peak_velocity: float, peak_acceleration: float, duration: float,
-                      max_angular_velocity: float, max_angular_acceleration: float) -> float:
+                      max_angular_velocity: float, max_angular_acceleration: float,
+                      span: float = 1.0) -> float:
     """
     Return the shortest T >= ``duration`` within the limits (0: none), from peaks at T = 1.
 
-    Peak |omega| is ``peak_velocity`` / T and peak |alpha| ``peak_acceleration`` / T^2.
+    Peak |omega| is ``peak_velocity`` / T and peak |alpha| ``peak_acceleration`` / T^2.  A
+    limit that needs more than MAX_DURATION times ``duration`` / ``span`` is a ValueError
+    naming it; ``span`` is the duration the peaks are for, so the answer is a factor for
+    a path timed already (the spline) and seconds for a unit-time profile (span 1).
     """
-    least = [duration]
-    if max_angular_velocity > 0:
-        least.append(peak_velocity / max_angular_velocity)
-    if max_angular_acceleration > 0:
-        least.append(math.sqrt(peak_acceleration / max_angular_acceleration))
-    return max(least)
+    least = duration
+    for name, limit, needed in (
+            ('max_angular_velocity', max_angular_velocity,
+             lambda: peak_velocity / max_angular_velocity),
+            ('max_angular_acceleration', max_angular_acceleration,
+             lambda: math.sqrt(peak_acceleration / max_angular_acceleration))):
+        if limit > 0:
+            least = max(least, needed())
+            if least * span > MAX_DURATION:
+                raise ValueError(f'{name} {limit!r} needs a duration of {least * span:.6g} s'
+                                 f' for this path, more than {MAX_DURATION:g} s: raise the'
+                                 ' limit')
+    return least
 
 
 def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
