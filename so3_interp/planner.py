@@ -30,14 +30,20 @@ from .paths.waypoints import knot_times, piecewise_geodesic, sample_grid, segmen
 from .rotations.quaternions import (canonical_quaternion, matrix_from_quaternion,
                                     normalize_quaternion, quaternion_from_rotation,
                                     same_hemisphere, UNIT_TOL)
-from .rotations.validation import choice, describe, exact, integer
+from .rotations.validation import as_float_array, choice, describe, exact, integer, Number
 from .trajectory.rates import candidate_path, candidate_rates
 from .trajectory.spline import RotationSpline
 from .trajectory.through import Through, time_piecewise, time_spline
-from .trajectory.timing import MAX_DURATION, PROFILES, time_path, Timed
+from .trajectory.timing import (ANGULAR_ACCELERATION, ANGULAR_VELOCITY, DURATION, MAX_DURATION,
+                                PROFILES, time_path, Timed)
 
 #: Every parameterization of a plan: those compared, and the spline through the waypoints.
 PLAN_PARAMETERIZATIONS = PARAMETERIZATIONS + ('spline',)
+#: The largest deviation from the geodesic a request may allow (rad); 0: no limit.
+TOLERANCE = Number(0.0, math.inf, 'radians')
+#: The largest |coordinate| of a position (m), so that its velocity over the shortest
+#: duration stays finite: a million kilometres.
+MAX_POSITION = 1e9
 
 
 @dataclass(frozen=True)
@@ -59,13 +65,15 @@ class PlanRequest:
     max_angular_velocity: float = 0.0  # rad/s; 0: no limit
     max_angular_acceleration: float = 0.0  # rad/s^2; 0: no limit
     lock_tolerance: float = LOCK_TOLERANCE  # rad: this near gimbal lock counts as locked
-    # Orientations (x, y, z, w) to pass between start and goal, in order.
-    waypoints: Sequence[Sequence[float]] = ()
-    # Knot times (s) of start, waypoints and goal, strictly increasing; they replace
-    # duration.  Empty: spaced in proportion to the geodesic angles over duration.
-    times: Sequence[float] = ()
-    # Positions (m) of the waypoints; empty: on the line from start to goal, by knot time.
-    waypoint_positions: Sequence[Sequence[float]] = ()
+    # Orientations (x, y, z, w) to pass between start and goal, in order (None: none).
+    waypoints: Optional[Sequence[Sequence[float]]] = ()
+    # Knot times (s) of start, waypoints and goal, strictly increasing, at least MIN_STEP
+    # apart; they replace duration.  Empty or None: spaced in proportion to the geodesic
+    # angles over duration.
+    times: Optional[Sequence[float]] = ()
+    # Positions (m) of the waypoints, one per waypoint; empty or None: on the line from
+    # start to goal, by knot time.
+    waypoint_positions: Optional[Sequence[Sequence[float]]] = ()
 
 
 @dataclass(frozen=True)
@@ -117,11 +125,55 @@ def _number(value: float) -> str:
 
 
 def plan(request: PlanRequest) -> Plan:
-    """Validate ``request``, choose the candidate, sample it and report; never raises."""
+    """
+    Validate ``request``, choose the candidate, sample it and report; never raises.
+
+    A served plan is finite in every field: the bounds on the request's numbers see to it,
+    and a plan that is not (a defect of this package, never of the request) is refused.
+    """
     try:
-        return _plan(request)
+        # The bounds keep the arithmetic finite; numpy's warnings on a path that is
+        # refused below anyway would only be noise on the caller's stderr.
+        with np.errstate(all='ignore'):
+            result = _plan(request)
     except ValueError as error:
         return _refuse(str(error))
+    except Exception as error:  # a defect: the caller (the node) must keep serving
+        return _refuse(f'internal error, please report it: {type(error).__name__}: {error}')
+    broken = _not_finite(result)
+    if broken:
+        return _refuse(f"internal error, please report it: the plan's {broken} is not finite")
+    return result
+
+
+def _not_finite(result: Plan) -> str:
+    """Return the name of the first field of ``result`` that is not finite, else ''."""
+    for name in ('t', 'quaternions', 'positions', 'angles', 'distances', 'tau',
+                 'angular_velocity', 'angular_acceleration', 'linear_velocity',
+                 'linear_acceleration', 'duration', 's', 'peak_angular_velocity',
+                 'peak_angular_acceleration', 'knots'):
+        value = getattr(result, name)
+        if value is not None and not np.all(np.isfinite(value)):
+            return name
+    return ''
+
+
+def _sequence(value, name: str) -> Sequence:
+    """Return an optional sequence field: None is empty; a string or a number is refused."""
+    if value is None:
+        return ()
+    if isinstance(value, (str, bytes)) or not hasattr(value, '__len__'):
+        raise ValueError(f'{name} must be a sequence (or empty), got {describe(value)}')
+    return value
+
+
+def _position(value, name: str) -> np.ndarray:
+    """Return a position (3,) in metres, finite and within MAX_POSITION of the origin."""
+    position = exact(value, name, (3,))
+    if np.any(np.abs(position) > MAX_POSITION):
+        raise ValueError(f'{name} must be metres within +-{MAX_POSITION:g}, got'
+                         f' {describe(position)}')
+    return position
 
 
 def _plan(request: PlanRequest) -> Plan:
@@ -130,18 +182,20 @@ def _plan(request: PlanRequest) -> Plan:
     choice(request.transition, 'transition', TRANSITIONS + ('best',))
     samples = integer(request.samples, 'samples', 2, MAX_SAMPLES)
     choice(request.norm, 'norm', NORMS)
-    tolerance = _limit(request.tolerance, 'tolerance')
+    tolerance = TOLERANCE.check(request.tolerance, 'tolerance')
     choice(request.timing, 'timing', PROFILES)
-    duration = float(exact(request.duration, 'duration', ()))
-    if not 0 < duration <= MAX_DURATION:
-        raise ValueError(f'duration must be seconds in (0, {MAX_DURATION:g}], got {duration!r}')
-    max_velocity = _limit(request.max_angular_velocity, 'max_angular_velocity')
-    max_acceleration = _limit(request.max_angular_acceleration, 'max_angular_acceleration')
+    duration = DURATION.check(request.duration, 'duration')
+    max_velocity = ANGULAR_VELOCITY.check(request.max_angular_velocity, 'max_angular_velocity')
+    max_acceleration = ANGULAR_ACCELERATION.check(request.max_angular_acceleration,
+                                                  'max_angular_acceleration')
     lock_tolerance = check_lock_tolerance(request.lock_tolerance)
+    waypoints = _sequence(request.waypoints, 'waypoints')
+    times = _sequence(request.times, 'times')
+    waypoint_positions = _sequence(request.waypoint_positions, 'waypoint_positions')
     warnings = []
     quats = []
     named = ([('start', request.start)]
-             + [(f'waypoints[{i}]', q) for i, q in enumerate(request.waypoints)]
+             + [(f'waypoints[{i}]', q) for i, q in enumerate(waypoints)]
              + [('goal', request.goal)])
     for name, raw in named:
         q = exact(raw, f'{name} quaternion', (4,))
@@ -151,12 +205,20 @@ def _plan(request: PlanRequest) -> Plan:
             warnings.append(f'{name} quaternion {describe(q)} had norm {length:.6g} and was'
                             ' normalized')
         quats.append(unit)
-    positions = [exact(p, f'{name} position', (3,)) for name, p in
+    positions = [_position(p, f'{name} position') for name, p in
                  (('start', request.start_position), ('goal', request.goal_position))]
+    if len(waypoint_positions):
+        # One per waypoint, whether or not the plan goes through waypoints.
+        middle = as_float_array(waypoint_positions, 'waypoint_positions', (3,))
+        if middle.shape != (len(waypoints), 3):
+            raise ValueError(f'waypoint_positions must have shape ({len(waypoints)}, 3), one'
+                             f' per waypoint, got shape {middle.shape}')
+        for k, row in enumerate(middle):
+            _position(row, f'waypoint_positions[{k}]')
     limits = (max_velocity, max_acceleration)
-    if len(request.waypoints) or len(request.times) or request.parameterization == 'spline':
+    if len(waypoints) or len(times) or request.parameterization == 'spline':
         return _plan_through(request, quats, positions, samples, duration, tolerance, limits,
-                             lock_tolerance, warnings)
+                             lock_tolerance, warnings, times, waypoint_positions)
     # Rotations of quaternions just normalized: compare's checks of them would be redundant.
     start, goal = matrix_from_quaternion(np.stack(quats))
     comparison = compare_rotations(start, goal, request.parameterization,
@@ -204,16 +266,16 @@ def _served(timed: Union[Timed, Through], delta: np.ndarray, **fields) -> Plan:
 
 def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, duration: float,
                   tolerance: float, limits: Tuple[float, float], lock_tolerance: float,
-                  warnings: list) -> Plan:
+                  warnings: list, times: Sequence, waypoint_positions: Sequence) -> Plan:
     """Plan through the K orientations ``quats``: a piecewise line or the spline."""
     matrices = matrix_from_quaternion(np.stack(quats))
-    given = len(request.times) > 0
-    knots = knot_times(matrices, None if given else duration, request.times if given else None)
+    given = len(times) > 0
+    knots = knot_times(matrices, None if given else duration, times if given else None)
     if knots[-1] > MAX_DURATION:
         raise ValueError(f'times must span at most {MAX_DURATION:g} s, got {knots[-1]!r}')
     counts = segment_samples(knots, samples)
     grid = sample_grid(knots, counts)
-    positions = _waypoint_positions(request, ends, knots)
+    positions = _waypoint_positions(waypoint_positions, ends, knots)
     if request.parameterization == 'spline':
         if request.timing != 'linear':
             raise ValueError(f'timing {request.timing} is not for the spline: it keeps its knot'
@@ -230,6 +292,10 @@ def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, d
         reference = piecewise_geodesic(piecewise.waypoints, counts)
         through = time_piecewise(piecewise, knots, request.timing, *limits)
         sampled, distances = piecewise.sample()[1], piecewise.distances()
+    if through.duration > MAX_DURATION:  # each segment within it, their sum not
+        raise ValueError(f'max_angular_velocity {limits[0]!r} and max_angular_acceleration'
+                         f' {limits[1]!r} need {through.duration:.6g} s through the waypoints,'
+                         f' more than {MAX_DURATION:g} s: raise the limits')
     deviation = float(np.max(distance(sampled, reference, 'angle')))
     if tolerance > 0 and deviation > tolerance:
         raise ValueError(f'path deviates {deviation:.6g} rad from the geodesic, more than'
@@ -251,23 +317,15 @@ def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, d
                    knots=through.knots, piecewise=piecewise)
 
 
-def _waypoint_positions(request: PlanRequest, ends: list, knots: np.ndarray) -> np.ndarray:
-    """Return the K positions (K, 3): given, else on the line from start to goal by time."""
+def _waypoint_positions(given: Sequence, ends: list, knots: np.ndarray) -> np.ndarray:
+    """Return the K positions (K, 3): given (checked), else on the start-goal line by time."""
     inner = len(knots) - 2
-    if len(request.waypoint_positions) == 0:
+    if len(given) == 0:
         fraction = knots[1:-1, None] / knots[-1]
         middle = ends[0] + fraction * (ends[1] - ends[0])
     else:
-        middle = exact(request.waypoint_positions, 'waypoint_positions', (inner, 3))
+        middle = exact(given, 'waypoint_positions', (inner, 3))
     return np.concatenate([ends[0][None], middle.reshape(inner, 3), ends[1][None]])
-
-
-def _limit(value: float, name: str) -> float:
-    """Return a limit as a float: a number >= 0, where 0 means none."""
-    limit = float(exact(value, name, ()))
-    if limit < 0:
-        raise ValueError(f'{name} must be >= 0 (0: no limit), got {limit!r}')
-    return limit
 
 
 def _quaternions(start: np.ndarray, comparison: Comparison, matrices: Optional[np.ndarray],

@@ -16,7 +16,8 @@ import numpy as np
 
 from .lock_search import locked_candidates
 from .near_lock import check_lock_tolerance, LOCK_TOLERANCE, snap_to_lock
-from ..paths.geodesic import geodesic_path, is_antipodal, relative_rotation_vector, sample_times
+from ..paths.geodesic import (geodesic_path, is_antipodal, MAX_SAMPLES,
+                             relative_rotation_vector, sample_times)
 from ..paths.lines import (COMBINATIONS, euler_line, measure_euler_lines, quaternion_line,
                            rotation_vector_line, shared_lines, steps, transition_boundaries,
                            TRANSITIONS)
@@ -27,7 +28,6 @@ from ..rotations.sequences import SEQUENCES
 from ..rotations.validation import choice, integer
 
 PARAMETERIZATIONS = SEQUENCES + ('geodesic', 'rotation_vector', 'quaternion')
-MAX_SAMPLES = 100_000
 #: Totals this close (relative) are a tie, as 1A1B and 2A2B of a sequence often are: the
 #: same path, written with the other solution sets, equal up to rounding.
 TIE_TOL = 1e-9

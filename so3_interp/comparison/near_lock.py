@@ -10,7 +10,6 @@ starts or ends that far, at most the tolerance, from the requested orientation.
 """
 
 import math
-import numbers
 from typing import Tuple
 
 import numpy as np
@@ -18,24 +17,19 @@ import numpy as np
 from ..rotations.euler import euler_to_matrix, SINGULAR_TOL, solve_euler
 from ..rotations.matrices import relative_angle
 from ..rotations.sequences import parse_sequence
-from ..rotations.validation import describe, exact
+from ..rotations.validation import Number
 
 #: The default tolerance (rad): ten times what float32 rounding of a unit quaternion moves a
 #: rotation by (about 1.2e-7), and twice the rounding of each component to 7 decimals.
 LOCK_TOLERANCE = 1e-6
 #: The largest tolerance accepted (rad), a guard against a mistyped unit.
 MAX_LOCK_TOLERANCE = 0.01
+LOCK_TOLERANCES = Number(0.0, MAX_LOCK_TOLERANCE, 'radians')
 
 
 def check_lock_tolerance(value, name: str = 'lock_tolerance') -> float:
     """Validate a lock tolerance, called ``name`` in errors: radians in [0, MAX_LOCK_TOLERANCE]."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
-        raise ValueError(f'{name} must be a number of radians, got {describe(value)}')
-    tolerance = float(exact(value, name, ()))
-    if not 0.0 <= tolerance <= MAX_LOCK_TOLERANCE:
-        raise ValueError(f'{name} must be in [0, {MAX_LOCK_TOLERANCE:g}] rad, got'
-                         f' {tolerance!r}')
-    return tolerance
+    return LOCK_TOLERANCES.check(value, name)
 
 
 def snap_to_lock(matrix: np.ndarray, sequence: str, extrinsic: bool,

@@ -4,8 +4,12 @@ import numpy as np
 
 from ..rotations.axis_angle import log_rotation, rodrigues
 from ..rotations.matrices import check_rotation, from_entries
-from ..rotations.validation import as_float_array
+from ..rotations.validation import as_float_array, Number
 
+#: The most samples of one path, a guard against a mistyped count that would fill memory.
+MAX_SAMPLES = 100_000
+#: What a sample count N is: an integer in [2, MAX_SAMPLES], both ends of the path included.
+SAMPLES = Number(2, MAX_SAMPLES, integer=True)
 #: Boundaries whose relative angle is within this of pi are antipodal: two geodesics
 #: (axes v and -v) are equally short, and the one :func:`so3_interp.rotations.axis_angle.log` picks
 #: is used.
@@ -13,8 +17,8 @@ ANTIPODAL_TOL = 1e-9
 
 
 def sample_times(samples: int) -> np.ndarray:
-    """Return the thesis's sample times t_i = i / (N - 1), i = 0 ... N - 1."""
-    return np.linspace(0.0, 1.0, samples)
+    """Return the thesis's sample times t_i = i / (N - 1), i = 0 ... N - 1 (N in SAMPLES)."""
+    return np.linspace(0.0, 1.0, SAMPLES.check(samples, 'samples'))
 
 
 def relative_rotation_vector(start: np.ndarray, goal: np.ndarray) -> np.ndarray:

@@ -10,18 +10,17 @@ from dataclasses import dataclass
 import math
 from typing import Any, Optional, Tuple, Union
 
-from ..comparison.candidates import MAX_SAMPLES
-from ..comparison.near_lock import LOCK_TOLERANCE, MAX_LOCK_TOLERANCE
+from ..comparison.near_lock import LOCK_TOLERANCE, LOCK_TOLERANCES
+from ..paths.geodesic import SAMPLES
 from ..paths.lines import COMBINATIONS, TRANSITIONS
 from ..paths.metrics import NORMS
 from ..planner import PLAN_PARAMETERIZATIONS
-from ..trajectory.timing import MAX_DURATION, PROFILES
+from ..rotations.validation import Number
+from ..trajectory.timing import ANGULAR_ACCELERATION, ANGULAR_VELOCITY, DURATION, PROFILES
 
 #: How the node publishes ``~/orientation``: one message every duration / (N - 1), all at
 #: once, or not at all.
 STREAMS = ('realtime', 'burst', 'off')
-#: The largest rate limit accepted (rad/s, rad/s^2), a guard against a mistyped unit.
-MAX_RATE = 1e6
 
 
 @dataclass(frozen=True)
@@ -31,12 +30,22 @@ class ParameterSpec:
     name: str
     default: Union[str, int, float]
     description: str
-    choices: Tuple[str, ...] = ()  # the allowed strings; empty: see constraints
-    low: Optional[float] = None  # numeric range [low, high], or (low, high] if low_open
-    high: Optional[float] = None
-    low_open: bool = False
-    constraints: str = ''  # in words, for ParameterDescriptor.additional_constraints
+    choices: Tuple[str, ...] = ()  # the allowed strings; empty: see number or constraints
+    number: Optional[Number] = None  # a numeric parameter's rule, the core's own
+    constraints: str = ''  # in words, for a string that is not a choice
     dynamic_typing: bool = False  # YAML may type a documented value otherwise: see canonical
+
+    @property
+    def low(self) -> Optional[float]:
+        """The least value of the descriptor's range (0 where 0 means no limit)."""
+        if self.number is None:
+            return None
+        return 0.0 if self.number.off else self.number.low
+
+    @property
+    def high(self) -> Optional[float]:
+        """The largest value of the descriptor's range."""
+        return None if self.number is None else self.number.high
 
 
 def _one_of(choices: Tuple[str, ...]) -> str:
@@ -62,12 +71,11 @@ PARAMETERS = (
         choices=TRANSITIONS + ('best',)),
     ParameterSpec(
         'samples', 100, 'Number of samples N of the path, both boundaries included.',
-        low=2, high=MAX_SAMPLES, constraints=f'an integer in [2, {MAX_SAMPLES}]'),
+        number=SAMPLES),
     ParameterSpec(
         'duration', 1.0, 'Seconds from the first to the last sample (stamps and stream);'
         ' with a rate limit, the least: the plan lasts longer where the limit needs it.',
-        low=0.0, high=MAX_DURATION, low_open=True,
-        constraints=f'seconds in (0, {MAX_DURATION:g}]'),
+        number=DURATION),
     ParameterSpec(
         'norm', '1', 'Matrix norm of the distance d(t) = ||R(t) - G(t)|| to the geodesic;'
         ' angle: the geodesic angle between them.',
@@ -87,20 +95,18 @@ PARAMETERS = (
         choices=PROFILES),
     ParameterSpec(
         'max_angular_velocity', 0.0, 'Largest |angular velocity| (rad/s) of the timed path;'
-        ' 0: no limit.', low=0.0, high=MAX_RATE,
-        constraints=f'rad/s in [0, {MAX_RATE:g}], 0: no limit'),
+        ' 0: no limit.', number=ANGULAR_VELOCITY),
     ParameterSpec(
         'max_angular_acceleration', 0.0, 'Largest |angular acceleration| (rad/s^2) of the'
-        ' timed path; 0: no limit. Needs a timing other than linear.', low=0.0, high=MAX_RATE,
-        constraints=f'rad/s^2 in [0, {MAX_RATE:g}], 0: no limit'),
+        ' timed path; 0: no limit. Needs a timing other than linear.',
+        number=ANGULAR_ACCELERATION),
     ParameterSpec(
         'joint_name', 'orientation', 'Name of the one joint of ~/trajectory.',
         constraints='not empty, no whitespace'),
     ParameterSpec(
         'lock_tolerance', LOCK_TOLERANCE, 'Euler sequences: a boundary this close (rad) to'
         ' gimbal lock is handled as locked, moved onto the lock by at most this much.',
-        low=0.0, high=MAX_LOCK_TOLERANCE,
-        constraints=f'radians in [0, {MAX_LOCK_TOLERANCE:g}]'),
+        number=LOCK_TOLERANCES),
 )
 
 _SPECS = {spec.name: spec for spec in PARAMETERS}
@@ -108,7 +114,9 @@ _SPECS = {spec.name: spec for spec in PARAMETERS}
 
 def constraints(spec: ParameterSpec) -> str:
     """Describe the accepted values in words, for the parameter descriptor."""
-    return _one_of(spec.choices) if spec.choices else spec.constraints
+    if spec.choices:
+        return _one_of(spec.choices)
+    return spec.number.words() if spec.number is not None else spec.constraints
 
 
 def canonical(name: str, value: Any) -> Any:
@@ -144,10 +152,11 @@ def validate(name: str, value: Any) -> Optional[str]:
     expected = type(spec.default)
     if type(value) is not expected:
         return f'{name} must be of type {expected.__name__}, got {value!r}'
-    if spec.low is not None:
-        above = value > spec.low if spec.low_open else value >= spec.low
-        if not (math.isfinite(value) and above and value <= spec.high):
-            return f'{name} must be {spec.constraints}; got {value!r}'
+    if spec.number is not None:
+        try:
+            spec.number.check(value, name)
+        except ValueError as error:
+            return str(error)
     if name in ('frame_id', 'joint_name') and (
             not value or any(c.isspace() for c in value)
             or (name == 'frame_id' and value.startswith('/'))):

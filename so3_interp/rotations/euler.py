@@ -13,7 +13,7 @@ import numpy as np
 
 from .matrices import check_rotation
 from .sequences import parse_sequence, Sequence, SEQUENCES
-from .validation import as_float_array
+from .validation import as_float_array, describe
 
 TWO_PI = 2.0 * np.pi
 #: |cos b| (ABC) or |sin b| (ABA) at or below which a matrix counts as gimbal-locked.  At
@@ -229,6 +229,8 @@ def _lock(seq: Sequence, sets: np.ndarray, singular: np.ndarray, extrinsic: bool
 
 def gimbal_family(lock: GimbalLock, third) -> np.ndarray:
     """Members (..., K, 3) of the gimbal-lock family for third angles ``third`` (K,)."""
+    if not isinstance(lock, GimbalLock):
+        raise ValueError(f'lock must be a GimbalLock (from gimbal_lock), got {describe(lock)}')
     third = as_float_array(third, 'third')
     shape = np.broadcast_shapes(lock.invariant.shape + (1,), third.shape)
     first = lock.invariant[..., None] - lock.sign[..., None] * third

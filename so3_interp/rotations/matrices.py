@@ -36,6 +36,11 @@ def check_rotation(matrix, name: str = 'matrix', tol: float = ROTATION_TOL) -> n
     Raises ValueError saying which condition failed: shape, finiteness, R R^T = I or det R = +1.
     """
     matrix = as_float_array(matrix, name, (3, 3))
+    # A rotation's entries lie in [-1, 1]; far beyond, R R^T would overflow before it told.
+    largest = float(np.max(np.abs(matrix), initial=0.0))
+    if largest > 2.0:
+        raise ValueError(f'{name} is not orthonormal: an entry of magnitude {largest:.6g}, where'
+                         f' a rotation has at most 1, in {describe(matrix)}')
     error = matrix @ np.swapaxes(matrix, -1, -2)
     error -= np.eye(3)
     worst = float(np.max(np.abs(error, out=error), initial=0.0))

@@ -9,12 +9,14 @@ finite, and within a documented range; an integer may be given as an integral fl
 from dataclasses import dataclass
 import math
 import numbers
+import re
 from typing import Any, Union
 
 import numpy as np
 
 #: The longest description of a value an error message carries.
 DESCRIBE_CHARS = 200
+_LONG_INTEGER = re.compile(r'\d{25,}')
 
 
 def describe(value: Any) -> str:
@@ -27,7 +29,9 @@ def describe(value: Any) -> str:
             text = np.array2string(np.asarray(value), precision=6, separator=', ')
         except (TypeError, ValueError, OverflowError):  # ragged, or ints beyond float
             pass
-    text = ' '.join(text.split())
+    # An integer far beyond float range is told by its size, not by its hundreds of digits.
+    text = _LONG_INTEGER.sub(lambda found: f'<an integer of {len(found[0])} digits>',
+                             ' '.join(text.split()))
     return text if len(text) <= DESCRIBE_CHARS else text[:DESCRIBE_CHARS - 3] + '...'
 
 
@@ -83,8 +87,7 @@ class Number:
         try:
             number = float(value) * scale
         except OverflowError:  # an int beyond float range
-            raise ValueError(f'{wanted}, got an integer of {len(str(abs(int(value))))}'
-                             ' digits') from None
+            raise ValueError(f'{wanted}, got {describe(value)}') from None
         if not math.isfinite(number):
             raise ValueError(f'{wanted}, got {describe(value)}')
         if self.integer and number != math.floor(number):

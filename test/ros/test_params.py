@@ -9,9 +9,9 @@ from so3_interp.comparison.candidates import MAX_SAMPLES, PARAMETERIZATIONS
 from so3_interp.paths.lines import COMBINATIONS, TRANSITIONS
 from so3_interp.paths.metrics import NORMS
 from so3_interp.planner import PLAN_PARAMETERIZATIONS, PlanRequest
-from so3_interp.ros.params import (canonical, constraints, MAX_DURATION, PARAMETERS, STREAMS,
-                                   validate)
+from so3_interp.ros.params import canonical, constraints, PARAMETERS, STREAMS, validate
 from so3_interp.ros.profiles import check_profiles
+from so3_interp.trajectory.timing import MAX_DURATION
 
 CONFIG = Path(__file__).resolve().parents[2] / 'config' / 'so3_interp.yaml'
 SPECS = {spec.name: spec for spec in PARAMETERS}
