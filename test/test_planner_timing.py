@@ -111,12 +111,13 @@ def test_velocity_limit_stretches_the_geodesic_to_its_angle_over_the_limit():
 @pytest.mark.parametrize('options, argument', [
     ({'timing': 'smooth'}, 'timing must be one of linear, cubic, quintic, trapezoidal; got'
                            " 'smooth'"),
-    ({'duration': 0.0}, 'duration must be seconds in (0, 86400], got 0.0'),
-    ({'duration': float('nan')}, 'duration must be finite'),
-    ({'duration': 'long'}, 'duration must be numeric'),
-    ({'max_angular_velocity': -1.0}, 'max_angular_velocity must be >= 0 (0: no limit), got'
-                                     ' -1.0'),
-    ({'max_angular_acceleration': float('inf')}, 'max_angular_acceleration must be finite'),
+    ({'duration': 0.0}, 'duration must be seconds in [1e-06, 86400], got 0.0'),
+    ({'duration': float('nan')}, 'duration must be seconds in [1e-06, 86400], got nan'),
+    ({'duration': 'long'}, "duration must be seconds in [1e-06, 86400], got 'long'"),
+    ({'max_angular_velocity': -1.0}, 'max_angular_velocity must be rad/s in [1e-06, 1e+06], or'
+                                     ' 0: no limit, got -1.0'),
+    ({'max_angular_acceleration': float('inf')}, 'max_angular_acceleration must be rad/s^2 in'
+                                                 ' [1e-06, 1e+06], or 0: no limit, got inf'),
     ({'max_angular_acceleration': 1.0}, 'max_angular_acceleration 1.0 needs a timing'),
 ])
 def test_bad_timing_arguments_are_refused_by_name(options, argument):
