@@ -91,7 +91,7 @@ def test_a_limit_in_range_that_needs_more_than_a_day_is_refused_by_name():
         'max_angular_velocity 1e-06 needs a duration of 1.8e+06 s for this path, more than'
         ' 86400 s: raise the limit')
     reason = refused(max_angular_velocity=1e-5, parameterization='spline')
-    assert reason.startswith('max_angular_velocity 1e-05 needs a duration of 1.2e+05 s')
+    assert reason.startswith('max_angular_velocity 1e-05 needs a duration of 120000 s')
     reason = refused(max_angular_velocity=2e-5, timing='cubic', waypoints=[WAYPOINT, START])
     assert 'need' in reason and 'more than 86400 s' in reason
 
