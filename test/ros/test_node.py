@@ -292,6 +292,8 @@ def test_new_request_preempts_a_running_stream(ros):
     ('parameterization', 'zyz'), ('combination', 'SSSS'), ('transition', '3A1B'),
     ('samples', 1), ('samples', 100_001), ('duration', 0.0), ('duration', -2.0),
     ('norm', 'max'), ('stream', 'sometimes'), ('frame_id', ''), ('frame_id', '/map'),
+    ('duration', 1e-300), ('max_angular_velocity', 1e-300), ('max_angular_acceleration', 5e-324),
+    ('lock_tolerance', 1.0),
 ])
 def test_invalid_parameter_values_are_rejected_and_the_old_value_stays(ros, name, value):
     node = ros.start()
@@ -369,6 +371,8 @@ def test_invalid_overrides_fail_at_startup(context):
     (request(tolerance=1e-3), 'tolerance'),
     (request(frame='odom', goal_frame='map'), 'differ'),
     (request(positions=((math.nan, 0.0, 0.0), (0.0, 0.0, 0.0))), 'finite'),
+    (request(positions=((1e300, 0.0, 0.0), (-1e300, 0.0, 0.0))), 'metres within'),
+    (request(goal=(1e308, -1e308, math.inf, 0.0)), 'finite'),
 ])
 def test_bad_request_gets_empty_plan_and_error_report_then_a_good_one_is_served(
         ros, bad, reason):
@@ -384,6 +388,33 @@ def test_bad_request_gets_empty_plan_and_error_report_then_a_good_one_is_served(
     assert len(response.plan.poses) == 20
     assert ros.spin_until(lambda: len(reports) == 2)
     assert reports[-1].status[0].level == DiagnosticStatus.OK
+
+
+def test_a_limit_that_cannot_be_met_gets_an_error_report_and_the_node_keeps_serving(ros):
+    # Each parameter is in its range, the request is not: the plan would last over a day.
+    node = ros.start(samples=20, stream='off', timing='cubic', max_angular_velocity=1e-6)
+    reports = ros.subscribe(DiagnosticArray, 'report', LATCHED)
+    assert len(ros.call(request()).plan.poses) == 0
+    assert ros.spin_until(lambda: reports)
+    status = reports[-1].status[0]
+    assert status.level == DiagnosticStatus.ERROR
+    assert status.message.startswith('max_angular_velocity 1e-06 needs a duration of')
+    assert node.set_parameters([Parameter('max_angular_velocity', value=1.0)])[0].successful
+    assert len(ros.call(request()).plan.poses) == 20
+    assert ros.spin_until(lambda: len(reports) == 2)
+    assert reports[-1].status[0].level == DiagnosticStatus.OK
+
+
+def test_a_huge_quaternion_is_normalized_without_overflow(ros):
+    ros.start(samples=10, stream='off')
+    reports = ros.subscribe(DiagnosticArray, 'report', LATCHED)
+    response = ros.call(request(start=(1e300, 1e300, 0.0, 0.0)))
+    assert len(response.plan.poses) == 10
+    half = math.sqrt(0.5)
+    assert np.allclose(quaternion(response.plan.poses[0].pose.orientation), (half, half, 0, 0))
+    assert ros.spin_until(lambda: reports)
+    assert reports[-1].status[0].level == DiagnosticStatus.WARN
+    assert 'had norm 1.41421e+300' in reports[-1].status[0].message
 
 
 def test_non_unit_quaternion_is_normalized_with_a_warning(ros):
