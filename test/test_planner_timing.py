@@ -109,8 +109,8 @@ def test_velocity_limit_stretches_the_geodesic_to_its_angle_over_the_limit():
 
 
 @pytest.mark.parametrize('options, argument', [
-    ({'timing': 'smooth'}, 'timing must be one of linear, cubic, quintic, trapezoidal; got'
-                           " 'smooth'"),
+    ({'timing': 'smooth'}, 'timing must be one of linear, cubic, quintic, trapezoidal,'
+                           " optimal; got 'smooth'"),
     ({'duration': 0.0}, 'duration must be seconds in [1e-06, 86400], got 0.0'),
     ({'duration': float('nan')}, 'duration must be seconds in [1e-06, 86400], got nan'),
     ({'duration': 'long'}, "duration must be seconds in [1e-06, 86400], got 'long'"),

@@ -21,9 +21,12 @@ from typing import Callable, Tuple
 
 import numpy as np
 
+from .optimal import JERK_STEP, Law, Limits, motion, optimal_law, seven_phase, stretch
 from ..rotations.validation import choice, Number
 
-PROFILES = ('linear', 'cubic', 'quintic', 'trapezoidal')
+PROFILES = ('linear', 'cubic', 'quintic', 'trapezoidal', 'optimal')
+#: The profiles whose jerk is bounded, so that a jerk limit can hold.
+JERK_PROFILES = ('quintic', 'optimal')
 #: The trapezoid's acceleration (and deceleration) phase, a fraction of T: thirds, so its
 #: peak sigma' is 1.5, as the cubic's, and its peak sigma'' 4.5, below the cubic's 6.
 ACCEL_FRACTION = 1.0 / 3.0
@@ -48,6 +51,13 @@ MAX_RATE = 1e6
 DURATION = Number(MIN_DURATION, MAX_DURATION, 'seconds')
 ANGULAR_VELOCITY = Number(MIN_RATE, MAX_RATE, 'rad/s', off=True)
 ANGULAR_ACCELERATION = Number(MIN_RATE, MAX_RATE, 'rad/s^2', off=True)
+ANGULAR_JERK = Number(MIN_RATE, MAX_RATE**1.5, 'rad/s^3', off=True)
+#: The joint limits of an Euler path's angles, each: rad/s and rad/s^2.
+ANGLE_RATE = Number(MIN_RATE, MAX_RATE, 'rad/s', off=True)
+ANGLE_ACCELERATION = Number(MIN_RATE, MAX_RATE, 'rad/s^2', off=True)
+#: Points, uniform in time, on which a law's limits are checked besides its samples and
+#: corners (:func:`_time_law`).
+LAW_CHECK = 1025
 
 Rates = Callable[[np.ndarray], Tuple[np.ndarray, np.ndarray]]
 
@@ -70,6 +80,9 @@ class Timed:
     duration: float  # T, s
     peak_angular_velocity: float  # rad/s
     peak_angular_acceleration: float  # rad/s^2
+    peak_angular_jerk: float = 0.0  # rad/s^3, where a jerk limit is set (else 0: not found)
+    peak_speed: float = 0.0  # the largest ds/dtau, over the same points as the peaks
+    peak_speed_rate: float = 0.0  # the largest |d^2 s / dtau^2|
 
 
 def profile(name: str, u: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -127,21 +140,42 @@ def shortest_duration(peak_velocity: float, peak_acceleration: float, duration: 
 
 
 def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
-              max_angular_velocity: float = 0.0, max_angular_acceleration: float = 0.0) -> Timed:
+              max_angular_velocity: float = 0.0, max_angular_acceleration: float = 0.0,
+              max_angular_jerk: float = 0.0, max_speed: float = math.inf,
+              max_speed_rate: float = math.inf) -> Timed:
     """
     Time a path whose rates in s are ``rates(s)`` under profile ``name``, sampled at t_i T.
 
     ``t`` are the normalized sample times (N,) in [0, 1]; T is ``duration``, or longer where
-    a limit (rad/s, rad/s^2; 0: none) needs it.  An acceleration limit with ``linear`` is a
-    ValueError: its speed steps at both ends, which no duration bounds.
+    a limit (rad/s, rad/s^2, rad/s^3; 0: none) needs it; ``max_speed`` and
+    ``max_speed_rate`` bound ds/dtau and |d^2 s / dtau^2| (an Euler path's joint limits, over
+    its steps).  ``optimal`` is the fastest motion within the limits, never shorter than
+    ``duration``; ``trapezoidal`` with both rate limits takes its phases from them.  An
+    acceleration limit with ``linear``, or a jerk limit with a profile whose jerk is
+    unbounded, is a ValueError.
     """
     choice(name, 'timing', PROFILES)
-    if name == 'linear' and max_angular_acceleration > 0:
-        raise ValueError(f'max_angular_acceleration {max_angular_acceleration!r} needs a'
-                         ' timing that starts and stops at rest (cubic, quintic or'
-                         ' trapezoidal): linear steps its velocity at both ends')
+    limits = Limits(max_angular_velocity, max_angular_acceleration, max_angular_jerk,
+                    max_speed, max_speed_rate)
+    if name == 'linear' and (max_angular_acceleration > 0 or max_speed_rate < math.inf):
+        what = (f'max_angular_acceleration {max_angular_acceleration!r}'
+                if max_angular_acceleration > 0 else 'an angle acceleration limit')
+        raise ValueError(f'{what} needs a timing that starts and stops at rest (cubic, quintic,'
+                         ' trapezoidal or optimal): linear steps its velocity at both ends')
+    if max_angular_jerk > 0 and name not in JERK_PROFILES:
+        raise ValueError(f'max_angular_jerk {max_angular_jerk!r} needs timing quintic or'
+                         f' optimal: the jerk of {name} is unbounded')
+    if name == 'optimal':
+        if not (max_angular_acceleration > 0 or max_speed_rate < math.inf):
+            raise ValueError('timing optimal needs max_angular_acceleration > 0 (or, on an'
+                             ' Euler path, max_angle_acceleration): without an acceleration'
+                             ' limit the fastest motion is no motion in time')
+        return _time_law(rates, optimal_law(rates, limits), t, duration, limits)
+    if name == 'trapezoidal' and max_angular_velocity > 0 and max_angular_acceleration > 0:
+        return _time_law(rates, _trapezoid(rates, limits), t, duration, limits, fit=True)
     n = t.size
-    limited = max_angular_velocity > 0 or max_angular_acceleration > 0
+    limited = (max_angular_velocity > 0 or max_angular_acceleration > 0 or max_angular_jerk > 0
+               or max_speed < math.inf or max_speed_rate < math.inf)
     u = np.concatenate([t, _corners(), np.linspace(0.0, 1.0, COARSE_GRID)]) if limited else t
     s, speed, acceleration, omega, alpha = _unit_rates(rates, name, u)
     if limited:
@@ -155,12 +189,84 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
     total = shortest_duration(float(np.max(np.linalg.norm(omega, axis=-1))),
                               float(np.max(np.linalg.norm(alpha, axis=-1))), duration,
                               max_angular_velocity, max_angular_acceleration)
+    peak_speed, peak_rate = float(np.max(np.abs(speed))), float(np.max(np.abs(acceleration)))
+    jerk = _unit_jerk(rates, u) if max_angular_jerk > 0 else 0.0
+    total = _at_least(total, (('max_angular_jerk', max_angular_jerk, (jerk, 3)),
+                              ('an angle rate limit', max_speed, (peak_speed, 1)),
+                              ('an angle acceleration limit', max_speed_rate, (peak_rate, 2))))
     # T scales the rates at T = 1; the peaks are taken after scaling, as the samples are.
     omega = omega / total
     alpha = alpha / total**2
     return Timed(t * total, s[:n], speed[:n] / total, acceleration[:n] / total**2,
                  omega[:n], alpha[:n], total, float(np.max(np.linalg.norm(omega, axis=-1))),
-                 float(np.max(np.linalg.norm(alpha, axis=-1))))
+                 float(np.max(np.linalg.norm(alpha, axis=-1))), jerk / total**3,
+                 peak_speed / total, peak_rate / total**2)
+
+
+def _at_least(total: float, needs) -> float:
+    """Raise T to what each further limit needs, (peak at T = 1, power) each; 0/inf: none."""
+    for name, limit, (peak, power) in needs:
+        if 0 < limit < math.inf:
+            total = max(total, (peak / limit) ** (1.0 / power))
+            if total > MAX_DURATION:
+                raise ValueError(f'{name} {limit!r} needs a duration of {total:.6g} s for this'
+                                 f' path, more than {MAX_DURATION:g} s: raise the limit')
+    return total
+
+
+def _unit_jerk(rates: Rates, u: np.ndarray) -> float:
+    """The peak |d alpha / d tau| of the quintic at T = 1 over u, by the chain rule."""
+    s, speed, acceleration = profile('quintic', u)
+    third = 60 + u * (360 * u - 360)
+    omega_s, alpha_s = rates(s)
+    low, high = np.maximum(s - JERK_STEP, 0.0), np.minimum(s + JERK_STEP, 1.0)
+    change = (rates(high)[1] - rates(low)[1]) / (high - low)[:, None]
+    jerk = (change * (speed**3)[:, None] + 3 * alpha_s * (speed * acceleration)[:, None]
+            + omega_s * third[:, None])
+    return float(np.max(np.linalg.norm(jerk, axis=-1)))
+
+
+def _trapezoid(rates: Rates, limits: Limits) -> Law:
+    """Bang-coast-bang in s with its cruise speed and acceleration from the limits."""
+    peak = float(np.max(np.linalg.norm(rates(np.linspace(0.0, 1.0, COARSE_GRID))[0], axis=-1)))
+    if peak == 0.0:
+        return seven_phase(1.0, 1.0, 4.0)  # no motion: any shape, rates are zero
+    return seven_phase(1.0, min(limits.velocity / peak, limits.speed),
+                       min(limits.acceleration / peak, limits.speed_rate))
+
+
+def _time_law(rates: Rates, law: Law, t: np.ndarray, duration: float, limits: Limits,
+              fit: bool = False) -> Timed:
+    """
+    Sample a law at tau_i = t_i T, slowed just enough to hold the limits; never below duration.
+
+    The limits are checked on the samples, the law's corners (both sides of each) and
+    LAW_CHECK points uniform in time, and the law is slowed uniformly by the factor that
+    brings the largest excess back (``fit``: also sped up, so that the tightest limit holds
+    with equality); the peaks are those of the same points.
+    """
+    if law.duration == 0.0:  # the path does not move: rest for the duration
+        law = seven_phase(1.0, 1.0 / duration, 4.0 / duration**2)
+    n = t.size
+    unit = np.concatenate([t, np.linspace(0.0, 1.0, LAW_CHECK)])
+    corners = np.concatenate([law.t, np.nextafter(law.t[1:-1], 0.0)])
+    tau = np.clip(np.concatenate([unit * law.duration, corners]), 0.0, law.duration)
+    s, speed, acceleration, omega, alpha, jerk = motion(rates, law, tau, limits.jerk > 0)
+    factor = stretch(speed, acceleration, omega, alpha, jerk, limits)
+    factor = factor if fit or factor > 1.0 else 1.0
+    factor = max(factor, duration / law.duration)
+    total = law.duration * factor
+    if total > MAX_DURATION:
+        raise ValueError(f'the limits need a duration of {total:.6g} s for this path, more'
+                         f' than {MAX_DURATION:g} s: raise them')
+    # Slowing by c divides s' by c, s'' and alpha by c^2, the jerk by c^3.
+    speed, acceleration = speed / factor, acceleration / factor**2
+    omega, alpha = omega / factor, alpha / factor**2
+    return Timed(tau[:n] * factor, s[:n], speed[:n], acceleration[:n], omega[:n], alpha[:n],
+                 total, float(np.max(np.linalg.norm(omega, axis=-1))),
+                 float(np.max(np.linalg.norm(alpha, axis=-1))),
+                 0.0 if jerk is None else float(np.max(np.linalg.norm(jerk, axis=-1)))
+                 / factor**3, float(np.max(np.abs(speed))), float(np.max(np.abs(acceleration))))
 
 
 def _unit_rates(rates: Rates, name: str, u: np.ndarray):

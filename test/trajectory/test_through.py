@@ -16,6 +16,8 @@ from so3_interp.trajectory.timing import ACCEL_FRACTION, profile, PROFILES, time
 WAYPOINTS = Rotation.from_euler('ZYZ', [[30, 50, 70], [70, 150, 80], [-40, 100, 20],
                                         [10, 60, -90]], degrees=True).as_matrix()
 PARAMETERIZATIONS = ('ZYZ', 'XYZ', 'geodesic', 'rotation_vector', 'quaternion')
+#: The profiles of a fixed shape; optimal's law has corners of its own (test_optimal.py).
+SHAPES = tuple(name for name in PROFILES if name != 'optimal')
 
 
 def _through(parameterization, timing, samples=41, duration=3.0, **limits):
@@ -34,7 +36,7 @@ def _rotation_at(piecewise, through, timing, tau):
 
 
 @pytest.mark.parametrize('parameterization', PARAMETERIZATIONS)
-@pytest.mark.parametrize('timing', PROFILES)
+@pytest.mark.parametrize('timing', SHAPES)
 def test_every_waypoint_is_hit_at_its_time(parameterization, timing):
     limits = {} if timing == 'linear' else {'max_angular_velocity': 0.9}
     piecewise, _, through = _through(parameterization, timing, **limits)
@@ -45,7 +47,7 @@ def test_every_waypoint_is_hit_at_its_time(parameterization, timing):
 
 
 @pytest.mark.parametrize('parameterization', PARAMETERIZATIONS)
-@pytest.mark.parametrize('timing', PROFILES)
+@pytest.mark.parametrize('timing', SHAPES)
 def test_rates_agree_with_central_differences(parameterization, timing):
     piecewise, _, through = _through(parameterization, timing)
     # Small enough that the trapezoid's steps of alpha, where omega has a kink, cost < 1e-6.

@@ -127,7 +127,9 @@ def test_limits_hold_on_the_samples_and_the_duration_is_the_shortest(
 @pytest.mark.parametrize('parameterization', ('ZYZ', 'rotation_vector', 'quaternion'))
 def test_reported_peaks_are_those_of_a_fine_uniform_grid_to_1e_6(name, parameterization):
     comparison, rates = thesis_rates(parameterization)
-    timed = time_path(rates, name, comparison.t, 1.0, 1.0, 1.0)
+    # With both limits the trapezoid takes its phases from them (test_optimal.py): here one
+    # limit keeps its fixed thirds, whose peaks are searched.
+    timed = time_path(rates, name, comparison.t, 1.0, 1.0, 0.0 if name == 'trapezoidal' else 1.0)
     dense = np.concatenate([np.linspace(0, 1, 20010),
                             [np.nextafter(ACCEL_FRACTION, 0), 1 - ACCEL_FRACTION]])
     fine = time_path(rates, name, dense, timed.duration)

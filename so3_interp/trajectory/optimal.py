@@ -1,0 +1,323 @@
+"""
+The time-optimal motion along a path, rest to rest, under limits on omega, alpha and jerk.
+
+A path R(s), s in [0, 1], has rates omega_s(s) and alpha_s(s) (:mod:`.rates`).  Moved along in
+time as s(tau), omega = omega_s s' and alpha = alpha_s s'^2 + omega_s s'', so with x = s'^2
+and u = s'' (dx/ds = 2u) the limits are, at every s,
+
+- ``|omega_s| sqrt(x) <= max_angular_velocity`` (a cap on x),
+- ``|alpha_s x + omega_s u| <= max_angular_acceleration`` (Euclidean norm: for each x an
+  interval of u, empty above the curve x = A |omega_s| / |alpha_s x omega_s|),
+- and, from the joint limits of an Euler line, ``s' <= max_speed`` and ``|s''| <=
+  max_speed_rate``.
+
+The fastest s(tau) is found as toppra finds it (reachability on x = s'^2), but second-order:
+on GRID intervals of s, u is constant on each interval (x linear in s, exact kinematics) and
+the limits hold exactly at its midpoint, where x is the mean of the ends; a backward pass
+gives the largest x from which the end can still be reached at rest, a forward pass the
+largest reachable x below it.  Each step has a closed form (a line through a ball), so a pass
+is a loop of scalar arithmetic.  Each step keeps the limits at both of its nodes, so the law errs
+on the slow side, by about 0.02 / GRID relative in the duration, and between nodes by
+the curvature of the rates over one interval (below 1e-7 relative on the thesis pair);
+:func:`so3_interp.trajectory.timing.time_path` then checks it densely and slows it by the
+factor that removes any excess.
+
+A path whose omega_s is constant and alpha_s zero (the geodesic) gets the closed form instead:
+bang-coast-bang, T = theta / w + w / a (or 2 sqrt(theta / a) for a short turn), and with a
+jerk limit the time-optimal seven-phase profile.  A jerk limit on a curved path scales the
+geodesic-like seven-phase profile of s uniformly until every limit holds on the samples and
+a dense grid: jerk-limited everywhere, optimal only on constant-rate paths.
+"""
+
+from dataclasses import dataclass
+import math
+from typing import Callable, Optional, Tuple
+
+import numpy as np
+
+#: Intervals of s of the optimal law's grid.  The midpoint rule's error in the duration falls
+#: as 1 / GRID^2: 2e-6 relative at 400 on the thesis pair's best ZYZ line (bench/timing.py).
+GRID = 400
+#: Points of the dense check of a jerk-limited law on a curved path, and the step (in s) of
+#: the central difference that gives d alpha_s / ds for its jerk.
+CHECK_GRID = 1025
+JERK_STEP = 1e-5
+
+Rates = Callable[[np.ndarray], Tuple[np.ndarray, np.ndarray]]
+
+
+@dataclass(frozen=True)
+class Law:
+    """
+    A time law s(tau) of pieces of constant jerk: piece i starts at ``t[i]`` in state (s, v, a).
+
+    ``t`` has one more entry than the pieces (the last is the duration); v = ds/dtau,
+    a = d^2 s / dtau^2, ``jerk`` d^3 s / dtau^3 of each piece (0 where it is piecewise
+    quadratic, as the reachability law is).
+    """
+
+    t: np.ndarray  # (P + 1,) s
+    s: np.ndarray  # (P,)
+    v: np.ndarray  # (P,)
+    a: np.ndarray  # (P,)
+    jerk: np.ndarray  # (P,)
+
+    @property
+    def duration(self) -> float:
+        """The time from rest at s = 0 to rest at s = 1."""
+        return float(self.t[-1])
+
+    def scaled(self, factor: float) -> 'Law':
+        """Return the same motion slowed uniformly by ``factor`` (tau -> factor tau)."""
+        return Law(self.t * factor, self.s, self.v / factor, self.a / factor**2,
+                   self.jerk / factor**3)
+
+    def __call__(self, tau: np.ndarray) -> Tuple[np.ndarray, ...]:
+        """Return s, s', s'' and s''' at times tau (N,) in [0, duration]."""
+        piece = np.clip(np.searchsorted(self.t, tau, side='right') - 1, 0, self.s.size - 1)
+        d = tau - self.t[piece]
+        j, a, v = self.jerk[piece], self.a[piece], self.v[piece]
+        s = self.s[piece] + d * (v + d * (a / 2 + d * j / 6))
+        speed = v + d * (a + d * j / 2)
+        # Rounding leaves the ends a few ulps off rest at 0 and 1: they are exactly there.
+        end = tau >= self.t[-1]
+        return (np.where(end, 1.0, np.clip(s, 0.0, 1.0)), np.where(end, 0.0, speed),
+                a + d * j, j)
+
+
+@dataclass(frozen=True)
+class Limits:
+    """The limits of a rest-to-rest motion; 0 (or inf for the s bounds) means none."""
+
+    velocity: float = 0.0  # rad/s, |omega|
+    acceleration: float = 0.0  # rad/s^2, |alpha|
+    jerk: float = 0.0  # rad/s^3, |d alpha / d tau|
+    speed: float = math.inf  # ds/dtau, from the joint rate limits of an Euler line
+    speed_rate: float = math.inf  # |d^2 s / dtau^2|, from their acceleration limits
+
+
+def seven_phase(distance: float, velocity: float, acceleration: float,
+                jerk: float = math.inf) -> Law:
+    """
+    Return the time-optimal rest-to-rest law over ``distance`` under the three limits.
+
+    The law is in units of ``distance`` (s runs to 1): bang-coast-bang without a jerk limit,
+    else the seven phases of constant jerk (+j, 0, -j, cruise, -j, 0, +j), each phase present
+    only where the limits leave room for it.  Any limit may be inf; acceleration may not.
+    """
+    v, a, j = velocity / distance, acceleration / distance, jerk / distance
+    if math.isinf(j):
+        peak = min(v, math.sqrt(a))  # a short move peaks at sqrt(a) after 1/2
+        rise = peak / a
+        cruise = (1.0 - peak * rise) / peak
+        return _pieces([(rise, a, 0.0), (cruise, 0.0, 0.0), (rise, -a, 0.0)])
+    # The speed reached with a full acceleration ramp (no plateau) is a^2 / j.
+    peak = v
+    if peak * j < a * a:
+        rise_time = 2.0 * math.sqrt(peak / j)
+    else:
+        rise_time = peak / a + a / j
+    if peak * rise_time > 1.0:  # the cruise speed is not reached: find the peak speed
+        peak = 0.5 * a * (math.sqrt(a * a / (j * j) + 4.0 / a) - a / j)
+        if peak * j >= a * a:
+            rise_time = peak / a + a / j
+        else:
+            ramp = (0.5 / j) ** (1.0 / 3.0)
+            peak, rise_time = j * ramp * ramp, 2.0 * ramp
+    top = min(a, math.sqrt(peak * j))  # the acceleration reached
+    ramp, plateau = top / j, rise_time - 2.0 * top / j
+    cruise = max(0.0, (1.0 - peak * rise_time) / peak)
+    return _pieces([(ramp, 0.0, j), (plateau, top, 0.0), (ramp, top, -j), (cruise, 0.0, 0.0),
+                    (ramp, 0.0, -j), (plateau, -top, 0.0), (ramp, -top, j)])
+
+
+def _pieces(phases) -> Law:
+    """Integrate phases (duration, acceleration at its start, jerk) from rest at s = 0."""
+    t, s, v, a, jerk = [0.0], [], [], [], []
+    position = speed = 0.0
+    for length, start, rate in phases:
+        if length <= 0.0:
+            continue
+        s.append(position)
+        v.append(speed)
+        a.append(start)
+        jerk.append(rate)
+        position += length * (speed + length * (start / 2 + length * rate / 6))
+        speed += length * (start + length * rate / 2)
+        t.append(t[-1] + length)
+    return Law(*(np.array(values) for values in (t, s, v, a, jerk)))
+
+
+def reachability(node_omega: np.ndarray, node_alpha: np.ndarray, limits: Limits) -> Law:
+    """
+    Return the time-optimal law on the uniform grid of s with these rates at its nodes.
+
+    ``node_omega`` and ``node_alpha`` (M + 1, 3) are omega_s and alpha_s at the nodes of M
+    intervals; ``limits.acceleration`` or ``limits.speed_rate`` must bound the acceleration.
+    """
+    m = len(node_omega) - 1
+    step = 2.0 / m  # x moves by 2 u ds: twice the interval
+    b2 = np.einsum('ij,ij->i', node_omega, node_omega)
+    # The velocity limit and the joint rate limit cap x at every node.
+    cap = np.full(m + 1, limits.speed**2)
+    if limits.velocity > 0:
+        with np.errstate(divide='ignore'):
+            cap = np.minimum(cap, limits.velocity**2 / b2)
+    rate = limits.speed_rate * step  # the joint acceleration limit moves x by at most this
+    norm = limits.acceleration > 0
+    if norm:
+        a2 = np.einsum('ij,ij->i', node_alpha, node_alpha)
+        ab = np.einsum('ij,ij->i', node_alpha, node_omega)
+        cross2 = np.maximum(a2 * b2 - ab * ab, 0.0)
+        square = limits.acceleration**2
+        # Above this x no u keeps |alpha| within the limit at the node.
+        with np.errstate(divide='ignore', invalid='ignore'):
+            cap = np.minimum(cap, np.where(cross2 > 0, np.sqrt(square * b2 / cross2), np.inf))
+        # The node's own u interval at x is (-ab x +- sqrt(b2 A^2 - cross2 x^2)) / b2; the
+        # other end's, with u = (y - x) / step, is a line through a ball in y: its largest
+        # y is p x + sqrt(q - w x^2), forward (f) from node i and backward (b) from i + 1.
+        ends = {}
+        for name, sign, at in (('f', 1.0, slice(1, None)), ('b', -1.0, slice(None, -1))):
+            c2 = a2[at] + sign * 2 * ab[at] / step + b2[at] / step**2
+            ends[name] = ((ab[at] + sign * b2[at] / step) * sign / (step * c2), square / c2,
+                          cross2[at] / (step * c2)**2)
+        own = (ab / b2, square / b2, cross2 / b2**2)
+    else:
+        ends = {'f': (None,) * 3, 'b': (None,) * 3}
+        own = (None,) * 3
+    cap[0] = cap[-1] = 0.0
+    lists = [None if value is None else value.tolist() for value in own]
+    top = _backward(cap.tolist(), lists, [None if v is None else v.tolist() for v in ends['b']],
+                    rate, step, norm)
+    x = _forward(top, lists, [None if v is None else v.tolist() for v in ends['f']], rate,
+                 step, norm)
+    x = np.array(x)
+    root = np.sqrt(x)
+    with np.errstate(divide='ignore'):
+        dt = step / (root[:-1] + root[1:])
+    t = np.concatenate([[0.0], np.cumsum(dt)])
+    return Law(t, np.linspace(0.0, 1.0, m + 1)[:-1], root[:-1], (x[1:] - x[:-1]) / step,
+               np.zeros(m))
+
+
+def _backward(cap, own, other, rate, step, norm):
+    """The largest x at each node from which the end is reached at rest (a list)."""
+    top = [0.0] * len(cap)
+    k = 0.0
+    if norm:
+        po, qo, wo = own
+        p, q, w = other
+    for i in range(len(cap) - 2, -1, -1):
+        best = k + rate
+        if norm:
+            # The least u at node i + 1, then the limit at node i itself.
+            j = i + 1
+            lowest = -po[j] * k - math.sqrt(max(qo[j] - wo[j] * k * k, 0.0))
+            best = min(best, k - step * lowest,
+                       p[i] * k + math.sqrt(max(q[i] - w[i] * k * k, 0.0)))
+        k = max(min(best, cap[i]), 0.0)
+        top[i] = k
+    return top
+
+
+def _forward(top, own, other, rate, step, norm):
+    """The largest x reachable from rest at each node, below ``top`` (a list)."""
+    x = [0.0] * len(top)
+    value = 0.0
+    if norm:
+        po, qo, wo = own
+        p, q, w = other
+    for i in range(len(top) - 1):
+        best = value + rate
+        if norm:
+            highest = -po[i] * value + math.sqrt(max(qo[i] - wo[i] * value * value, 0.0))
+            best = min(best, value + step * highest,
+                       p[i] * value + math.sqrt(max(q[i] - w[i] * value * value, 0.0)))
+        value = max(min(best, top[i + 1]), 0.0)
+        x[i + 1] = value
+    return x
+
+
+def constant_rate(omega: np.ndarray, alpha: np.ndarray) -> Optional[float]:
+    """Return |omega_s| if omega_s is one constant vector and alpha_s zero, else None."""
+    if np.any(alpha != 0.0) or np.any(omega != omega[0]):
+        return None
+    return float(np.linalg.norm(omega[0]))
+
+
+def optimal_law(rates: Rates, limits: Limits, grid: int = GRID) -> Law:
+    """
+    Return the fastest rest-to-rest law s(tau) of the path with ``rates`` under ``limits``.
+
+    Exact (closed form) on constant-rate paths; else the reachability law on ``grid``
+    intervals, or with a jerk limit the seven-phase law scaled until it holds (module
+    docstring).  The result is not yet checked against the samples (:func:`checked`).
+    """
+    omega, alpha = rates(np.linspace(0.0, 1.0, grid + 1))
+    speed = constant_rate(omega, alpha)
+    if speed == 0.0:  # no motion: a law of zero duration
+        return Law(np.zeros(2), np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1))
+    if speed is not None:
+        return seven_phase(1.0, _bound(limits.velocity / speed, limits.speed),
+                           _bound(limits.acceleration / speed, limits.speed_rate),
+                           limits.jerk / speed if limits.jerk > 0 else math.inf)
+    if limits.jerk > 0:
+        return _jerk_scaled(rates, limits, omega)
+    return reachability(omega, alpha, limits)
+
+
+def _bound(value: float, cap: float) -> float:
+    """The smaller of a limit divided out (inf or nan where the limit is 0) and a cap."""
+    return cap if not value > 0 or math.isnan(value) else min(value, cap)
+
+
+def _jerk_scaled(rates: Rates, limits: Limits, node_omega: np.ndarray) -> Law:
+    """A seven-phase law of s, scaled uniformly until every limit holds on a dense grid."""
+    # The path's largest |omega_s| stands in for the geodesic's theta.
+    speed = float(np.max(np.linalg.norm(node_omega, axis=-1)))
+    law = seven_phase(1.0, _bound(limits.velocity / speed, limits.speed),
+                      _bound(limits.acceleration / speed, limits.speed_rate),
+                      limits.jerk / speed)
+    return law.scaled(stretch(*motion(rates, law, np.linspace(0.0, law.duration, CHECK_GRID),
+                                      jerk=True)[1:], limits))
+
+
+def motion(rates: Rates, law: Law, tau: np.ndarray, jerk: bool = False):
+    """
+    Return s, s', s'', omega, alpha (fixed frame) and, if ``jerk``, d alpha / d tau at tau.
+
+    The jerk needs d alpha_s / ds, which the analytic rates do not give: a central difference
+    of them, JERK_STEP wide (error about 1e-10 relative).
+    """
+    s, speed, acceleration, third = law(tau)
+    omega_s, alpha_s = rates(s)
+    omega = omega_s * speed[:, None]
+    alpha = alpha_s * (speed * speed)[:, None] + omega_s * acceleration[:, None]
+    if not jerk:
+        return s, speed, acceleration, omega, alpha, None
+    low, high = np.maximum(s - JERK_STEP, 0.0), np.minimum(s + JERK_STEP, 1.0)
+    change = (rates(high)[1] - rates(low)[1]) / (high - low)[:, None]
+    rate = (change * (speed**3)[:, None] + 3 * alpha_s * (speed * acceleration)[:, None]
+            + omega_s * third[:, None])
+    return s, speed, acceleration, omega, alpha, rate
+
+
+def stretch(speed: np.ndarray, acceleration: np.ndarray, omega: np.ndarray, alpha: np.ndarray,
+            jerk: Optional[np.ndarray], limits: Limits) -> float:
+    """
+    Return the uniform factor c that puts a motion just within ``limits`` (see :func:`motion`).
+
+    Slowing by c divides omega by c, alpha by c^2 and the jerk by c^3, s' by c and s'' by
+    c^2: c is the largest of the ratios' roots (below 1 where every limit has room).
+    """
+    factors = [0.0]
+    for limit, values, power in ((limits.velocity, omega, 1), (limits.acceleration, alpha, 2),
+                                 (limits.jerk, jerk, 3)):
+        if limit > 0 and values is not None:
+            factors.append((float(np.max(np.linalg.norm(values, axis=-1))) / limit)
+                           ** (1.0 / power))
+    for limit, values, power in ((limits.speed, speed, 1),
+                                 (limits.speed_rate, acceleration, 2)):
+        if limit < math.inf:
+            factors.append((float(np.max(np.abs(values))) / limit) ** (1.0 / power))
+    return max(factors)
