@@ -30,12 +30,14 @@ from .paths.waypoints import knot_times, piecewise_geodesic, sample_grid, segmen
 from .rotations.quaternions import (canonical_quaternion, matrix_from_quaternion,
                                     normalize_quaternion, quaternion_from_rotation,
                                     same_hemisphere, UNIT_TOL)
+from .rotations.sequences import SEQUENCES
 from .rotations.validation import as_float_array, choice, describe, exact, integer, Number
 from .trajectory.rates import candidate_path, candidate_rates
 from .trajectory.spline import RotationSpline
 from .trajectory.through import Through, time_piecewise, time_spline
-from .trajectory.timing import (ANGULAR_ACCELERATION, ANGULAR_VELOCITY, DURATION, MAX_DURATION,
-                                PROFILES, time_path, Timed)
+from .trajectory.timing import (ANGLE_ACCELERATION, ANGLE_RATE, ANGULAR_ACCELERATION,
+                                ANGULAR_JERK, ANGULAR_VELOCITY, DURATION, MAX_DURATION,
+                                PROFILES, speed_bounds, time_path, Timed)
 
 #: Every parameterization of a plan: those compared, and the spline through the waypoints.
 PLAN_PARAMETERIZATIONS = PARAMETERIZATIONS + ('spline',)
@@ -64,6 +66,10 @@ class PlanRequest:
     duration: float = 1.0  # T (s), unless a limit needs longer
     max_angular_velocity: float = 0.0  # rad/s; 0: no limit
     max_angular_acceleration: float = 0.0  # rad/s^2; 0: no limit
+    max_angular_jerk: float = 0.0  # rad/s^3; 0: no limit (quintic and optimal only)
+    # Joint limits of an Euler path, each of its three angles: rad/s and rad/s^2; 0: none.
+    max_angle_rate: float = 0.0
+    max_angle_acceleration: float = 0.0
     lock_tolerance: float = LOCK_TOLERANCE  # rad: this near gimbal lock counts as locked
     # Orientations (x, y, z, w) to pass between start and goal, in order (None: none).
     waypoints: Optional[Sequence[Sequence[float]]] = ()
@@ -105,6 +111,10 @@ class Plan:
     s: np.ndarray = field(default_factory=lambda: np.zeros(0))  # the path's parameter s(tau_i)
     peak_angular_velocity: float = 0.0  # rad/s
     peak_angular_acceleration: float = 0.0  # rad/s^2
+    peak_angular_jerk: float = 0.0  # rad/s^3, found where a jerk limit is set (else 0)
+    # Each Euler angle's largest |rate| (rad/s) and |acceleration| (rad/s^2); None otherwise.
+    peak_angle_rates: Optional[np.ndarray] = None
+    peak_angle_accelerations: Optional[np.ndarray] = None
     knots: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (K,) waypoints' times, s
     piecewise: Optional[Piecewise] = None  # through waypoints: each segment's chosen line
 
@@ -188,6 +198,15 @@ def _plan(request: PlanRequest) -> Plan:
     max_velocity = ANGULAR_VELOCITY.check(request.max_angular_velocity, 'max_angular_velocity')
     max_acceleration = ANGULAR_ACCELERATION.check(request.max_angular_acceleration,
                                                   'max_angular_acceleration')
+    max_jerk = ANGULAR_JERK.check(request.max_angular_jerk, 'max_angular_jerk')
+    angle_rate = ANGLE_RATE.check(request.max_angle_rate, 'max_angle_rate')
+    angle_acceleration = ANGLE_ACCELERATION.check(request.max_angle_acceleration,
+                                                  'max_angle_acceleration')
+    for name, value in (('max_angle_rate', angle_rate),
+                        ('max_angle_acceleration', angle_acceleration)):
+        if value > 0 and request.parameterization not in SEQUENCES:
+            raise ValueError(f'{name} {value!r} is for the angles of an Euler sequence:'
+                             f' parameterization {request.parameterization} has none')
     lock_tolerance = check_lock_tolerance(request.lock_tolerance)
     waypoints = _sequence(request.waypoints, 'waypoints')
     times = _sequence(request.times, 'times')
@@ -215,7 +234,7 @@ def _plan(request: PlanRequest) -> Plan:
                              f' per waypoint, got shape {middle.shape}')
         for k, row in enumerate(middle):
             _position(row, f'waypoint_positions[{k}]')
-    limits = (max_velocity, max_acceleration)
+    limits = (max_velocity, max_acceleration, max_jerk, angle_rate, angle_acceleration)
     if len(waypoints) or len(times) or request.parameterization == 'spline':
         return _plan_through(request, quats, positions, samples, duration, tolerance, limits,
                              lock_tolerance, warnings, times, waypoint_positions)
@@ -236,8 +255,9 @@ def _plan(request: PlanRequest) -> Plan:
     if tolerance > 0 and deviation > tolerance:
         raise ValueError(f'path deviates {deviation:.6g} rad from the geodesic, more than'
                          f' tolerance {tolerance!r}')
+    bounds = speed_bounds(candidate.step, angle_rate, angle_acceleration)
     timed = time_path(partial(candidate_rates, comparison, candidate), request.timing,
-                      comparison.t, duration, max_velocity, max_acceleration)
+                      comparison.t, duration, max_velocity, max_acceleration, max_jerk, *bounds)
     if matrices is not None and request.timing != 'linear':
         # The same path, sampled at s(tau_i) instead of on the thesis's grid t_i.
         angles, matrices = candidate_path(comparison, candidate, timed.s)
@@ -248,9 +268,13 @@ def _plan(request: PlanRequest) -> Plan:
     report = _report(request, comparison, candidate, deviation, timed, warnings)
     level = 'WARN' if warnings else 'OK'
     message = '; '.join(warnings) or f'{samples} samples, total {candidate.total:.6g}'
+    steps = None if candidate.step is None else np.abs(candidate.step)
     return _served(timed, delta, level=level, message=message, t=t, quaternions=quaternions,
                    positions=along, angles=angles, distances=candidate.distances,
-                   report=report, comparison=comparison, knots=np.array([0.0, timed.duration]))
+                   report=report, comparison=comparison, knots=np.array([0.0, timed.duration]),
+                   peak_angle_rates=None if steps is None else steps * timed.peak_speed,
+                   peak_angle_accelerations=None if steps is None
+                   else steps * timed.peak_speed_rate)
 
 
 def _served(timed: Union[Timed, Through], delta: np.ndarray, **fields) -> Plan:
@@ -261,11 +285,12 @@ def _served(timed: Union[Timed, Through], delta: np.ndarray, **fields) -> Plan:
                 linear_acceleration=timed.acceleration[:, None] * delta,
                 duration=timed.duration, s=timed.s,
                 peak_angular_velocity=timed.peak_angular_velocity,
-                peak_angular_acceleration=timed.peak_angular_acceleration, **fields)
+                peak_angular_acceleration=timed.peak_angular_acceleration,
+                peak_angular_jerk=timed.peak_angular_jerk, **fields)
 
 
 def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, duration: float,
-                  tolerance: float, limits: Tuple[float, float], lock_tolerance: float,
+                  tolerance: float, limits: Tuple[float, ...], lock_tolerance: float,
                   warnings: list, times: Sequence, waypoint_positions: Sequence) -> Plan:
     """Plan through the K orientations ``quats``: a piecewise line or the spline."""
     matrices = matrix_from_quaternion(np.stack(quats))
@@ -277,11 +302,13 @@ def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, d
     grid = sample_grid(knots, counts)
     positions = _waypoint_positions(waypoint_positions, ends, knots)
     if request.parameterization == 'spline':
-        if request.timing != 'linear':
+        if request.timing not in ('linear', 'optimal'):
             raise ValueError(f'timing {request.timing} is not for the spline: it keeps its knot'
-                             ' times (linear), stretched as a whole only where a limit needs it')
+                             ' times (linear), stretched as a whole only where a limit needs'
+                             ' it, or moves along it as fast as the limits allow (optimal)')
         piecewise, reference = None, piecewise_geodesic(matrices, counts)
-        through = time_spline(RotationSpline(knots, matrices), grid.tau, *limits)
+        through = time_spline(RotationSpline(knots, matrices), grid.tau, *limits[:3],
+                              timing=request.timing)
         sampled, distances = through.matrices, distance(through.matrices, reference,
                                                         request.norm)
     else:
@@ -292,6 +319,10 @@ def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, d
         reference = piecewise_geodesic(piecewise.waypoints, counts)
         through = time_piecewise(piecewise, knots, request.timing, *limits)
         sampled, distances = piecewise.sample()[1], piecewise.distances()
+        if piecewise.sets is not None:  # each angle's rate is its segment's step times s'
+            steps = np.abs(np.stack([line.step for line in piecewise.segments]))[grid.segment]
+            angle_peaks = (np.max(steps * np.abs(through.speed)[:, None], axis=0),
+                           np.max(steps * np.abs(through.acceleration)[:, None], axis=0))
     if through.duration > MAX_DURATION:  # each segment within it, their sum not
         raise ValueError(f'max_angular_velocity {limits[0]!r} and max_angular_acceleration'
                          f' {limits[1]!r} need {through.duration:.6g} s through the waypoints,'
@@ -300,13 +331,15 @@ def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, d
     if tolerance > 0 and deviation > tolerance:
         raise ValueError(f'path deviates {deviation:.6g} rad from the geodesic, more than'
                          f' tolerance {tolerance!r}')
+    if piecewise is None or piecewise.sets is None:
+        angle_peaks = (None, None)
     quaternions = canonical_quaternion(quaternion_from_rotation(through.matrices))
     if np.dot(quaternions[0], quats[0]) < 0:
         quaternions[0] = -quaternions[0]
     delta = np.diff(positions, axis=0)[grid.segment]
     report = _through_report(request, piecewise, through, distances, deviation,
                              float(path_length(sampled)), float(path_length(reference)),
-                             warnings)
+                             warnings, angle_peaks)
     total = float(np.sum(distances)) if piecewise is None else piecewise.total
     message = '; '.join(warnings) or (f'{samples} samples through {len(quats)} waypoints,'
                                       f' total {total:.6g}')
@@ -314,7 +347,8 @@ def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, d
                    t=grid.tau / knots[-1], quaternions=same_hemisphere(quaternions),
                    positions=positions[grid.segment] + through.s[:, None] * delta,
                    angles=through.angles, distances=distances, report=report,
-                   knots=through.knots, piecewise=piecewise)
+                   knots=through.knots, piecewise=piecewise, peak_angle_rates=angle_peaks[0],
+                   peak_angle_accelerations=angle_peaks[1])
 
 
 def _waypoint_positions(given: Sequence, ends: list, knots: np.ndarray) -> np.ndarray:
@@ -341,7 +375,8 @@ def _quaternions(start: np.ndarray, comparison: Comparison, matrices: Optional[n
 
 def _through_report(request: PlanRequest, piecewise: Optional[Piecewise], through: Through,
                     distances: np.ndarray, deviation: float, length: float,
-                    geodesic_length: float, warnings: list) -> Tuple[Tuple[str, str], ...]:
+                    geodesic_length: float, warnings: list,
+                    angle_peaks: tuple) -> Tuple[Tuple[str, str], ...]:
     """Key/value rows of a plan through waypoints; for a piecewise Euler path, its choices."""
     euler = piecewise is not None and piecewise.sets is not None
     # The keys of a two-orientation plan first, then those of the waypoints; a label that
@@ -371,11 +406,14 @@ def _through_report(request: PlanRequest, piecewise: Optional[Piecewise], throug
         ('duration', _number(through.duration)),
         ('peak_angular_velocity', _number(through.peak_angular_velocity)),
         ('peak_angular_acceleration', _number(through.peak_angular_acceleration)),
+        ('peak_angular_jerk', _number(through.peak_angular_jerk)),
         ('waypoints', str(through.knots.size)),
         ('largest_angular_velocity_jump', _number(np.max(through.jumps))),
         ('knot_times', ' '.join(_number(t) for t in through.knots)),
     ]
     if euler:
+        rows += [(key, ' '.join(_number(v) for v in peaks)) for key, peaks in
+                 zip(('peak_angle_rates', 'peak_angle_accelerations'), angle_peaks)]
         rows.append(('sets', ' '.join(str(s) for s in piecewise.sets)))
         rows.append(('locked_waypoints', ' '.join(str(k) for k in piecewise.locked) or 'none'))
         # At a locked waypoint the angles may jump within its family; the rotation does not.
@@ -414,7 +452,13 @@ def _report(request: PlanRequest, comparison: Comparison, candidate, deviation: 
         ('duration', _number(timed.duration)),
         ('peak_angular_velocity', _number(timed.peak_angular_velocity)),
         ('peak_angular_acceleration', _number(timed.peak_angular_acceleration)),
+        ('peak_angular_jerk', _number(timed.peak_angular_jerk)),
     ]
+    if euler:
+        steps = np.abs(candidate.step)
+        rows += [('peak_angle_rates', ' '.join(_number(v) for v in steps * timed.peak_speed)),
+                 ('peak_angle_accelerations',
+                  ' '.join(_number(v) for v in steps * timed.peak_speed_rate))]
     if euler and 'best' in (request.combination, request.transition):
         rows += [(f'table.{c.transition}.{c.combination}', _number(c.total))
                  for c in comparison.candidates]

@@ -35,9 +35,12 @@ from typing import Callable, Optional, Tuple
 
 import numpy as np
 
-#: Intervals of s of the optimal law's grid.  The midpoint rule's error in the duration falls
-#: as 1 / GRID^2: 2e-6 relative at 400 on the thesis pair's best ZYZ line (bench/timing.py).
+#: Intervals of s of the optimal law's grid, for a line between two orientations.  The law
+#: errs on the slow side by about 0.02 / GRID relative: 6e-5 at 400 on the thesis pair's best
+#: ZYZ line; each interval costs about 1.5 us of the two scalar sweeps.
 GRID = 400
+#: Intervals per segment of the spline through waypoints, which turns harder than a line.
+SPLINE_GRID = 512
 #: Points of the dense check of a jerk-limited law on a curved path, and the step (in s) of
 #: the central difference that gives d alpha_s / ds for its jerk.
 CHECK_GRID = 1025
@@ -71,6 +74,15 @@ class Law:
         """Return the same motion slowed uniformly by ``factor`` (tau -> factor tau)."""
         return Law(self.t * factor, self.s, self.v / factor, self.a / factor**2,
                    self.jerk / factor**3)
+
+    def time_at(self, s: np.ndarray) -> np.ndarray:
+        """Return the times (N,) at which the motion reaches the parameters s (N,) in [0, 1]."""
+        low, high = np.zeros(s.shape), np.full(s.shape, self.duration)
+        for _ in range(64):  # bisection to the last bit: s(tau) only increases
+            middle = 0.5 * (low + high)
+            below = self(middle)[0] < s
+            low, high = np.where(below, middle, low), np.where(below, high, middle)
+        return high
 
     def __call__(self, tau: np.ndarray) -> Tuple[np.ndarray, ...]:
         """Return s, s', s'' and s''' at times tau (N,) in [0, duration]."""
@@ -173,24 +185,26 @@ def reachability(node_omega: np.ndarray, node_alpha: np.ndarray, limits: Limits)
         # Above this x no u keeps |alpha| within the limit at the node.
         with np.errstate(divide='ignore', invalid='ignore'):
             cap = np.minimum(cap, np.where(cross2 > 0, np.sqrt(square * b2 / cross2), np.inf))
-        # The node's own u interval at x is (-ab x +- sqrt(b2 A^2 - cross2 x^2)) / b2; the
-        # other end's, with u = (y - x) / step, is a line through a ball in y: its largest
-        # y is p x + sqrt(q - w x^2), forward (f) from node i and backward (b) from i + 1.
-        ends = {}
-        for name, sign, at in (('f', 1.0, slice(1, None)), ('b', -1.0, slice(None, -1))):
+        # The node's own u interval at x is (-ab x +- sqrt(b2 A^2 - cross2 x^2)) / b2.
+        # Going forward from x at node i: the least-and-largest u at node i gives the next
+        # x <= x + step u_max(x); the limit at node i + 1 with u = (y - x) / step is a line
+        # through a ball in y.  Both have the form p x + sqrt(q - w x^2); backward alike.
+        own_p, own_q, own_w = ab / b2, square / b2, cross2 / b2**2
+        lines = {}
+        for name, sign, at, here in (('f', 1.0, slice(1, None), slice(None, -1)),
+                                     ('b', -1.0, slice(None, -1), slice(1, None))):
             c2 = a2[at] + sign * 2 * ab[at] / step + b2[at] / step**2
-            ends[name] = ((ab[at] + sign * b2[at] / step) * sign / (step * c2), square / c2,
-                          cross2[at] / (step * c2)**2)
-        own = (ab / b2, square / b2, cross2 / b2**2)
+            lines[name] = (1.0 - sign * step * own_p[here], step**2 * own_q[here],
+                           step**2 * own_w[here],
+                           (ab[at] + sign * b2[at] / step) * sign / (step * c2), square / c2,
+                           cross2[at] / (step * c2)**2)
     else:
-        ends = {'f': (None,) * 3, 'b': (None,) * 3}
-        own = (None,) * 3
+        free = (np.ones(m), np.full(m, np.inf), np.zeros(m))
+        lines = {'f': free * 2, 'b': free * 2}
     cap[0] = cap[-1] = 0.0
-    lists = [None if value is None else value.tolist() for value in own]
-    top = _backward(cap.tolist(), lists, [None if v is None else v.tolist() for v in ends['b']],
-                    rate, step, norm)
-    x = _forward(top, lists, [None if v is None else v.tolist() for v in ends['f']], rate,
-                 step, norm)
+    # Backward from rest at s = 1: the largest x from which the end can still be reached.
+    top = _sweep(cap[-2::-1].tolist(), [v[::-1].tolist() for v in lines['b']], rate)[::-1]
+    x = _sweep(top[1:], [v.tolist() for v in lines['f']], rate)
     x = np.array(x)
     root = np.sqrt(x)
     with np.errstate(divide='ignore'):
@@ -200,42 +214,33 @@ def reachability(node_omega: np.ndarray, node_alpha: np.ndarray, limits: Limits)
                np.zeros(m))
 
 
-def _backward(cap, own, other, rate, step, norm):
-    """The largest x at each node from which the end is reached at rest (a list)."""
-    top = [0.0] * len(cap)
-    k = 0.0
-    if norm:
-        po, qo, wo = own
-        p, q, w = other
-    for i in range(len(cap) - 2, -1, -1):
-        best = k + rate
-        if norm:
-            # The least u at node i + 1, then the limit at node i itself.
-            j = i + 1
-            lowest = -po[j] * k - math.sqrt(max(qo[j] - wo[j] * k * k, 0.0))
-            best = min(best, k - step * lowest,
-                       p[i] * k + math.sqrt(max(q[i] - w[i] * k * k, 0.0)))
-        k = max(min(best, cap[i]), 0.0)
-        top[i] = k
-    return top
+def _sweep(bound, lines, rate):
+    """
+    Step from rest along the nodes, each time to the largest next x the limits allow.
 
-
-def _forward(top, own, other, rate, step, norm):
-    """The largest x reachable from rest at each node, below ``top`` (a list)."""
-    x = [0.0] * len(top)
+    ``lines`` holds, per step, the coefficients (p, q, w) of the two limits (one at each
+    node) on the next x = p x + sqrt(q - w x^2); ``rate`` bounds the step of x (the joint
+    acceleration limit), ``bound`` (one per node after the first) caps the next x.  The
+    scalar loop is the one sequential part of the law; everything else is numpy.
+    """
+    sqrt = math.sqrt
     value = 0.0
-    if norm:
-        po, qo, wo = own
-        p, q, w = other
-    for i in range(len(top) - 1):
-        best = value + rate
-        if norm:
-            highest = -po[i] * value + math.sqrt(max(qo[i] - wo[i] * value * value, 0.0))
-            best = min(best, value + step * highest,
-                       p[i] * value + math.sqrt(max(q[i] - w[i] * value * value, 0.0)))
-        value = max(min(best, top[i + 1]), 0.0)
-        x[i + 1] = value
-    return x
+    out = [0.0]
+    for cap, p1, q1, w1, p2, q2, w2 in zip(bound, *lines):
+        square = value * value
+        root = q1 - w1 * square
+        best = p1 * value + (sqrt(root) if root > 0.0 else 0.0)
+        root = q2 - w2 * square
+        other = p2 * value + (sqrt(root) if root > 0.0 else 0.0)
+        if other < best:
+            best = other
+        if value + rate < best:
+            best = value + rate
+        if cap < best:
+            best = cap
+        value = best if best > 0.0 else 0.0
+        out.append(value)
+    return out
 
 
 def constant_rate(omega: np.ndarray, alpha: np.ndarray) -> Optional[float]:

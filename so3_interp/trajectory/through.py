@@ -22,9 +22,11 @@ from typing import Optional
 
 import numpy as np
 
+from .optimal import Limits, optimal_law, SPLINE_GRID
 from .rates import candidate_path, candidate_rates
 from .spline import RotationSpline
-from .timing import COARSE_GRID, LOCAL_GRID, shortest_duration, time_path
+from .timing import (COARSE_GRID, LOCAL_GRID, shortest_duration, speed_bounds, time_law,
+                     time_path)
 from ..comparison.piecewise import Piecewise
 from ..paths.geodesic import sample_times
 from ..rotations.validation import exact
@@ -46,6 +48,7 @@ class Through:
     jumps: np.ndarray  # (K,) |omega after - omega before| at each waypoint (0 at the ends)
     peak_angular_velocity: float  # rad/s, over every segment's samples and search points
     peak_angular_acceleration: float  # rad/s^2, likewise; a jump's step is not in it
+    peak_angular_jerk: float = 0.0  # rad/s^3, where a jerk limit is set (else 0)
 
     @property
     def duration(self) -> float:
@@ -54,12 +57,14 @@ class Through:
 
 
 def time_piecewise(piecewise: Piecewise, knots, timing: str, max_angular_velocity: float = 0.0,
-                   max_angular_acceleration: float = 0.0) -> Through:
+                   max_angular_acceleration: float = 0.0, max_angular_jerk: float = 0.0,
+                   max_angle_rate: float = 0.0, max_angle_acceleration: float = 0.0) -> Through:
     """
     Time each segment of ``piecewise`` from its knot times (K,) under profile ``timing``.
 
     ``knots`` are the waypoints' times before any limit (see
     :func:`so3_interp.paths.waypoints.knot_times`); the result's knots are those after it.
+    The joint limits of an Euler path bound each segment by its own steps of the angles.
     """
     knots = exact(knots, 'knots', (len(piecewise.counts) + 1,))
     parts, ends = [], [0.0]
@@ -67,7 +72,8 @@ def time_piecewise(piecewise: Piecewise, knots, timing: str, max_angular_velocit
                                           piecewise.counts, np.diff(knots)):
         timed = time_path(partial(candidate_rates, comparison, line), timing,
                           sample_times(int(n) + 1), float(share), max_angular_velocity,
-                          max_angular_acceleration)
+                          max_angular_acceleration, max_angular_jerk,
+                          *speed_bounds(line.step, max_angle_rate, max_angle_acceleration))
         angles, matrices = candidate_path(comparison, line, timed.s)
         parts.append((timed, angles, matrices, ends[-1]))
         ends.append(ends[-1] + timed.duration)
@@ -90,19 +96,31 @@ def time_piecewise(piecewise: Piecewise, knots, timing: str, max_angular_velocit
         angular_acceleration=joined([timed.angular_acceleration for timed, *_ in parts]),
         jumps=jumps,
         peak_angular_velocity=max(timed.peak_angular_velocity for timed, *_ in parts),
-        peak_angular_acceleration=max(timed.peak_angular_acceleration for timed, *_ in parts))
+        peak_angular_acceleration=max(timed.peak_angular_acceleration for timed, *_ in parts),
+        peak_angular_jerk=max(timed.peak_angular_jerk for timed, *_ in parts))
 
 
 def time_spline(spline: RotationSpline, tau, max_angular_velocity: float = 0.0,
-                max_angular_acceleration: float = 0.0) -> Through:
+                max_angular_acceleration: float = 0.0, max_angular_jerk: float = 0.0,
+                timing: str = 'linear') -> Through:
     """
     Sample ``spline`` at ``tau`` (N,) within its knot times, stretched to honour the limits.
 
     The peaks are searched as :func:`so3_interp.trajectory.timing.time_path` searches them:
     on the samples and COARSE_GRID points of every segment, then on LOCAL_GRID points across
     the two cells beside the largest |omega| and the largest |alpha|.  Stretching every time
-    by c >= 1 divides omega by c and alpha by c^2, so c follows in closed form.
+    by c >= 1 divides omega by c and alpha by c^2, so c follows in closed form.  With
+    ``timing='optimal'`` the spline is moved along as fast as the limits allow instead, from
+    rest to rest without stopping between, each sample at the same fraction of its segment's
+    time as in ``tau``.
     """
+    if timing == 'optimal':
+        return _optimal_spline(spline, np.asarray(tau, dtype=np.float64),
+                               Limits(max_angular_velocity, max_angular_acceleration,
+                                      max_angular_jerk))
+    if max_angular_jerk > 0:
+        raise ValueError(f'max_angular_jerk {max_angular_jerk!r} needs timing optimal on the'
+                         ' spline: its linear timing starts and stops at full speed')
     tau = np.asarray(tau, dtype=np.float64)
     matrices, omega, alpha = spline(tau)
     peaks = [np.linalg.norm(omega, axis=-1).max(), np.linalg.norm(alpha, axis=-1).max()]
@@ -135,3 +153,47 @@ def time_spline(spline: RotationSpline, tau, max_angular_velocity: float = 0.0,
                    jumps=np.zeros(spline.times.size),
                    peak_angular_velocity=float(peaks[0]) / factor,
                    peak_angular_acceleration=float(peaks[1]) / factor**2)
+
+
+def _optimal_spline(spline: RotationSpline, tau: np.ndarray, limits: Limits) -> Through:
+    """Move along the whole spline as fast as ``limits`` allow (:func:`time_spline`)."""
+    if not limits.acceleration > 0:
+        raise ValueError('timing optimal needs max_angular_acceleration > 0: without an'
+                         ' acceleration limit the fastest motion is no motion in time')
+    times = spline.times
+    span = float(times[-1] - times[0])
+
+    def rates(s):
+        # s in [0, 1] runs the spline's own time from its first knot to its last.
+        _, omega, alpha = spline(times[0] + np.clip(s, 0.0, 1.0) * span)
+        return omega * span, alpha * span**2
+
+    piece = np.clip(np.searchsorted(times, tau, side='right') - 1, 0, times.size - 2)
+    fraction = (tau - times[piece]) / np.diff(times)[piece]
+    fraction[tau >= times[-1]] = 1.0
+    knots_s = (times - times[0]) / span
+    arrivals = []
+
+    def place(law):
+        # Each sample at its fraction of its segment's time: the knots among the samples.
+        at = law.time_at(knots_s)
+        at[0], at[-1] = 0.0, law.duration
+        arrivals.append(at)
+        return at[piece] + fraction * (at[piece + 1] - at[piece])
+
+    law = optimal_law(rates, limits, SPLINE_GRID * (times.size - 1))
+    timed = time_law(rates, law, np.zeros(0), 0.0, limits, place=place)
+    factor = timed.duration / float(arrivals[-1][-1])
+    # The knots' samples lie exactly on their waypoints, whatever the bisection left.
+    s = np.where(fraction == 0.0, knots_s[piece], np.where(fraction == 1.0, knots_s[piece + 1],
+                                                           timed.s))
+    local = times[0] + s * span
+    steps = np.diff(times)[piece]
+    return Through(tau=timed.tau, knots=arrivals[-1] * factor,
+                   s=(local - times[piece]) / steps, speed=timed.speed * span / steps,
+                   acceleration=timed.acceleration * span / steps, angles=None,
+                   matrices=spline(local)[0], angular_velocity=timed.angular_velocity,
+                   angular_acceleration=timed.angular_acceleration,
+                   jumps=np.zeros(times.size), peak_angular_velocity=timed.peak_angular_velocity,
+                   peak_angular_acceleration=timed.peak_angular_acceleration,
+                   peak_angular_jerk=timed.peak_angular_jerk)

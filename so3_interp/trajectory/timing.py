@@ -17,7 +17,7 @@ follows in closed form from the peaks at T = 1.
 
 from dataclasses import dataclass
 import math
-from typing import Callable, Tuple
+from typing import Callable, Optional, Tuple
 
 import numpy as np
 
@@ -149,7 +149,7 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
     ``t`` are the normalized sample times (N,) in [0, 1]; T is ``duration``, or longer where
     a limit (rad/s, rad/s^2, rad/s^3; 0: none) needs it; ``max_speed`` and
     ``max_speed_rate`` bound ds/dtau and |d^2 s / dtau^2| (an Euler path's joint limits, over
-    its steps).  ``optimal`` is the fastest motion within the limits, never shorter than
+    its steps).  ``optimal`` is the fastest motion within the limits, whatever
     ``duration``; ``trapezoidal`` with both rate limits takes its phases from them.  An
     acceleration limit with ``linear``, or a jerk limit with a profile whose jerk is
     unbounded, is a ValueError.
@@ -170,9 +170,10 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
             raise ValueError('timing optimal needs max_angular_acceleration > 0 (or, on an'
                              ' Euler path, max_angle_acceleration): without an acceleration'
                              ' limit the fastest motion is no motion in time')
-        return _time_law(rates, optimal_law(rates, limits), t, duration, limits)
+        # As fast as the limits allow: the duration asked for does not slow it.
+        return time_law(rates, optimal_law(rates, limits), t, 0.0, limits)
     if name == 'trapezoidal' and max_angular_velocity > 0 and max_angular_acceleration > 0:
-        return _time_law(rates, _trapezoid(rates, limits), t, duration, limits, fit=True)
+        return time_law(rates, _trapezoid(rates, limits), t, duration, limits, fit=True)
     n = t.size
     limited = (max_angular_velocity > 0 or max_angular_acceleration > 0 or max_angular_jerk > 0
                or max_speed < math.inf or max_speed_rate < math.inf)
@@ -201,6 +202,21 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
                  omega[:n], alpha[:n], total, float(np.max(np.linalg.norm(omega, axis=-1))),
                  float(np.max(np.linalg.norm(alpha, axis=-1))), jerk / total**3,
                  peak_speed / total, peak_rate / total**2)
+
+
+def speed_bounds(step: Optional[np.ndarray], max_angle_rate: float,
+                 max_angle_acceleration: float) -> Tuple[float, float]:
+    """
+    Return the bounds on ds/dtau and |d^2 s / dtau^2| of an Euler line's joint limits.
+
+    Its angles move by ``step`` (3,) as s goes from 0 to 1, so each angle's rate is its step
+    times s' and its acceleration its step times s''; 0 (no limit) or no step gives inf.
+    """
+    bounds = []
+    for limit in (max_angle_rate, max_angle_acceleration):
+        moving = np.abs(step)[np.abs(step) > 0] if step is not None and limit > 0 else ()
+        bounds.append(float(limit / np.max(moving)) if len(moving) else math.inf)
+    return bounds[0], bounds[1]
 
 
 def _at_least(total: float, needs) -> float:
@@ -235,22 +251,24 @@ def _trapezoid(rates: Rates, limits: Limits) -> Law:
                        min(limits.acceleration / peak, limits.speed_rate))
 
 
-def _time_law(rates: Rates, law: Law, t: np.ndarray, duration: float, limits: Limits,
-              fit: bool = False) -> Timed:
+def time_law(rates: Rates, law: Law, t: np.ndarray, duration: float, limits: Limits,
+             fit: bool = False, place: Optional[Callable[[Law], np.ndarray]] = None) -> Timed:
     """
     Sample a law at tau_i = t_i T, slowed just enough to hold the limits; never below duration.
 
-    The limits are checked on the samples, the law's corners (both sides of each) and
-    LAW_CHECK points uniform in time, and the law is slowed uniformly by the factor that
-    brings the largest excess back (``fit``: also sped up, so that the tightest limit holds
-    with equality); the peaks are those of the same points.
+    ``place(law)``, if given, returns the sample times instead.  The limits are checked on
+    the samples, the law's corners (both sides of each) and LAW_CHECK points uniform in time,
+    and the law is slowed uniformly by the factor that brings the largest excess back
+    (``fit``: also sped up, so that the tightest limit holds with equality); the peaks are
+    those of the same points.
     """
     if law.duration == 0.0:  # the path does not move: rest for the duration
         law = seven_phase(1.0, 1.0 / duration, 4.0 / duration**2)
-    n = t.size
-    unit = np.concatenate([t, np.linspace(0.0, 1.0, LAW_CHECK)])
+    samples = t * law.duration if place is None else place(law)
+    n = samples.size
     corners = np.concatenate([law.t, np.nextafter(law.t[1:-1], 0.0)])
-    tau = np.clip(np.concatenate([unit * law.duration, corners]), 0.0, law.duration)
+    tau = np.clip(np.concatenate([samples, np.linspace(0.0, law.duration, LAW_CHECK), corners]),
+                  0.0, law.duration)
     s, speed, acceleration, omega, alpha, jerk = motion(rates, law, tau, limits.jerk > 0)
     factor = stretch(speed, acceleration, omega, alpha, jerk, limits)
     factor = factor if fit or factor > 1.0 else 1.0
