@@ -258,6 +258,9 @@ def optimal_law(rates: Rates, limits: Limits, grid: int = GRID) -> Law:
     intervals, or with a jerk limit the seven-phase law scaled until it holds (module
     docstring).  The result is not yet checked against the samples (:func:`checked`).
     """
+    if not (limits.velocity > 0 or limits.acceleration > 0 or limits.jerk > 0):
+        # Bounds on s' and s'' alone (an Euler line's joint limits): a 1-D problem in s.
+        return seven_phase(1.0, limits.speed, limits.speed_rate)
     omega, alpha = rates(np.linspace(0.0, 1.0, grid + 1))
     speed = constant_rate(omega, alpha)
     if speed == 0.0:  # no motion: a law of zero duration
