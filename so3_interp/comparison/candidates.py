@@ -17,7 +17,7 @@ import numpy as np
 from .lock_search import locked_candidates
 from .near_lock import check_lock_tolerance, LOCK_TOLERANCE, snap_to_lock
 from ..paths.geodesic import (geodesic_path, is_antipodal, MAX_SAMPLES,
-                             relative_rotation_vector, sample_times)
+                              relative_rotation_vector, sample_times)
 from ..paths.lines import (COMBINATIONS, euler_line, measure_euler_lines, quaternion_line,
                            rotation_vector_line, shared_lines, steps, transition_boundaries,
                            TRANSITIONS)
