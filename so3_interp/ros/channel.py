@@ -47,7 +47,8 @@ INLINE_SAMPLES = 1000
 #: The parameters a plan request takes from the channel's values.
 PLAN_PARAMETERS = ('parameterization', 'combination', 'transition', 'samples', 'norm',
                    'timing', 'duration', 'max_angular_velocity', 'max_angular_acceleration',
-                   'lock_tolerance')
+                   'lock_tolerance', 'max_angular_jerk', 'max_angle_rate',
+                   'max_angle_acceleration')
 
 
 class Cancelled(Exception):

@@ -16,7 +16,8 @@ from ..paths.lines import COMBINATIONS, TRANSITIONS
 from ..paths.metrics import NORMS
 from ..planner import PLAN_PARAMETERIZATIONS
 from ..rotations.validation import Number
-from ..trajectory.timing import ANGULAR_ACCELERATION, ANGULAR_VELOCITY, DURATION, PROFILES
+from ..trajectory.timing import (ANGLE_ACCELERATION, ANGLE_RATE, ANGULAR_ACCELERATION,
+                                 ANGULAR_JERK, ANGULAR_VELOCITY, DURATION, PROFILES)
 
 #: How the node publishes ``~/orientation``: one message every duration / (N - 1), all at
 #: once, or not at all.
@@ -91,7 +92,8 @@ PARAMETERS = (
     ParameterSpec(
         'timing', 'linear', 'The motion along the path in time: linear (uniform speed), cubic'
         ' (at rest at both ends), quintic (minimum jerk), trapezoidal (accelerate, cruise,'
-        ' decelerate, a third of the duration each).',
+        ' decelerate: a third of the duration each, or as the two rate limits allow when both'
+        ' are set), optimal (as fast as the limits allow).',
         choices=PROFILES),
     ParameterSpec(
         'max_angular_velocity', 0.0, 'Largest |angular velocity| (rad/s) of the timed path;'
@@ -107,6 +109,16 @@ PARAMETERS = (
         'lock_tolerance', LOCK_TOLERANCE, 'Euler sequences: a boundary this close (rad) to'
         ' gimbal lock is handled as locked, moved onto the lock by at most this much.',
         number=LOCK_TOLERANCES),
+    ParameterSpec(
+        'max_angular_jerk', 0.0, 'Largest |d alpha / dt| (rad/s^3) of the timed path; 0: no'
+        ' limit. Needs timing quintic or optimal.', number=ANGULAR_JERK),
+    ParameterSpec(
+        'max_angle_rate', 0.0, 'Euler sequences: largest rate (rad/s) of each of the three'
+        ' angles, the joint limits of a gimbal; 0: no limit.', number=ANGLE_RATE),
+    ParameterSpec(
+        'max_angle_acceleration', 0.0, 'Euler sequences: largest acceleration (rad/s^2) of'
+        ' each of the three angles; 0: no limit. Not with timing linear.',
+        number=ANGLE_ACCELERATION),
 )
 
 _SPECS = {spec.name: spec for spec in PARAMETERS}

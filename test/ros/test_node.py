@@ -405,6 +405,34 @@ def test_a_limit_that_cannot_be_met_gets_an_error_report_and_the_node_keeps_serv
     assert reports[-1].status[0].level == DiagnosticStatus.OK
 
 
+def test_the_optimal_timing_and_its_limits_are_parameters(ros):
+    # 90 deg/s, 180 deg/s^2, 720 deg/s^3 along the geodesic: the seven-phase 1.9197 s.
+    node = ros.start(samples=30, stream='off', timing='optimal',
+                     max_angular_velocity=math.radians(90.0),
+                     max_angular_acceleration=math.radians(180.0),
+                     max_angular_jerk=math.radians(720.0))
+    reports = ros.subscribe(DiagnosticArray, 'report', LATCHED)
+    poses = ros.call(request()).plan.poses
+    assert len(poses) == 30
+    assert ros.spin_until(lambda: reports)
+    values = report_values(reports[-1])
+    assert values['timing'] == 'optimal'
+    assert float(values['duration']) == pytest.approx(1.9197, abs=1e-4)
+    assert float(values['peak_angular_jerk']) <= math.radians(720.0) * (1 + 1e-12)
+    assert (stamp_ns(poses[-1].header) - stamp_ns(poses[0].header)) / NS_PER_S == \
+        pytest.approx(float(values['duration']), abs=1e-9)
+    # Joint limits are for the angles of an Euler path: refused on the geodesic, with why.
+    assert node.set_parameters([Parameter('max_angle_rate', value=1.0)])[0].successful
+    assert len(ros.call(request()).plan.poses) == 0
+    assert ros.spin_until(lambda: len(reports) == 2)
+    assert 'is for the angles of an Euler sequence' in reports[-1].status[0].message
+    assert node.set_parameters([Parameter('parameterization', value='ZYZ')])[0].successful
+    assert len(ros.call(request()).plan.poses) == 30
+    assert ros.spin_until(lambda: len(reports) == 3)
+    values = report_values(reports[-1])
+    assert max(float(v) for v in values['peak_angle_rates'].split()) <= 1.0 * (1 + 1e-12)
+
+
 def test_a_huge_quaternion_is_normalized_without_overflow(ros):
     ros.start(samples=10, stream='off')
     reports = ros.subscribe(DiagnosticArray, 'report', LATCHED)

@@ -21,7 +21,8 @@ def test_the_issue_lists_every_parameter():
     assert list(SPECS) == ['parameterization', 'combination', 'transition', 'samples',
                            'duration', 'norm', 'stream', 'frame_id', 'timing',
                            'max_angular_velocity', 'max_angular_acceleration', 'joint_name',
-                           'lock_tolerance']
+                           'lock_tolerance', 'max_angular_jerk', 'max_angle_rate',
+                           'max_angle_acceleration']
 
 
 def test_choices_come_from_the_core():
