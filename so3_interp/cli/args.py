@@ -6,25 +6,33 @@ Every bad argument becomes a ValueError whose message names the argument and its
 """
 
 import argparse
+from collections import Counter
+import contextlib
 import csv
 import io
 import json
+import math
 import os
 import re
+import sys
 import tempfile
-from typing import BinaryIO, Callable, List, Optional, Tuple
+from typing import List, NamedTuple, Optional, Sequence, Tuple
 
 import numpy as np
 
+from ..paths.waypoints import MIN_STEP
 from ..rotations.euler import euler_to_matrix
 from ..rotations.matrices import check_rotation, project_to_so3
 from ..rotations.quaternions import matrix_from_quaternion, normalize_quaternion, UNIT_TOL
 from ..rotations.sequences import SEQUENCES
+from ..rotations.validation import describe
 from ..trajectory.timing import MAX_DURATION
 
 #: How far a matrix given on the command line may be from a rotation before projection:
 #: loose enough for matrices printed with 4 decimals, as in the thesis (error ~1e-4).
 MATRIX_TOL = 1e-3
+#: The longest text of a file's row an error message quotes.
+QUOTED_CHARS = 200
 #: Numbers, including 1e-3, inf and nan, that argparse would otherwise take for options
 #: when negative; nan and inf get through to the finiteness check and its message.
 NUMBER = re.compile(r'^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$', re.I)
@@ -102,6 +110,11 @@ def boundary(args: argparse.Namespace, end: str, sequence: Optional[str],
         raise ValueError(f'one of the arguments {flag} {flag}-quat {flag}-matrix is required')
     matrix = numbers(getattr(args, f'{end}_matrix'), f'{flag}-matrix', 9,
                      'a 3x3 matrix, row-major').reshape(3, 3)
+    # A rotation's entries are in [-1, 1]; refusing larger ones first also keeps the
+    # products R R^T of the rotation check from overflowing on entries like 1e300.
+    if np.max(np.abs(matrix)) > 1.0 + MATRIX_TOL:
+        raise ValueError(f'{flag}-matrix is not a rotation: its entries must be in'
+                         f' [-{1 + MATRIX_TOL:g}, {1 + MATRIX_TOL:g}], got {shown(matrix)}')
     check_rotation(matrix, f'{flag}-matrix', MATRIX_TOL)
     return project_to_so3(matrix), 'matrix', []
 
@@ -119,8 +132,10 @@ def unit_quaternion(values: List[float], flag: str) -> Tuple[np.ndarray, List[st
     """Return the rotation matrix of a quaternion x y z w given as ``flag``, and warnings."""
     q = numbers(values, flag, 4, 'quaternion x y z w')
     unit = normalize_quaternion(q, flag)
-    norm = float(np.linalg.norm(q))
-    warnings = [f'{flag} {shown(q)} has norm {norm:.6g} and was normalized'] \
+    # hypot scales as it sums, so 1e300 components give their norm, not an overflow.
+    norm = math.hypot(*q)
+    size = f'{norm:.6g}' if math.isfinite(norm) else f'above {sys.float_info.max:.6g}'
+    warnings = [f'{flag} {shown(q)} has norm {size} and was normalized'] \
         if abs(norm - 1.0) > UNIT_TOL else []
     return matrix_from_quaternion(unit), warnings
 
@@ -151,70 +166,138 @@ def add_waypoints(parser: argparse.ArgumentParser, angles: str) -> None:
                         ' repeatable, in the order given (with --via)')
     parser.add_argument('--waypoints', metavar='FILE', help=WAYPOINTS_HELP)
     parser.add_argument('--times', nargs='+', type=float, metavar='T',
-                        help='the K knot times (s) of start, waypoints and goal, strictly'
-                        ' increasing (shifted to start at 0); they replace --duration')
+                        help='the K knot times (s) of start, waypoints and goal, increasing,'
+                        f' at least {MIN_STEP:g} s apart and spanning at most {MAX_DURATION:g}'
+                        ' s (shifted to start at 0); they replace --duration')
 
 
 def knot_times(values, flag: str, count: int) -> List[float]:
-    """Return ``count`` finite, strictly increasing times spanning at most MAX_DURATION."""
+    """
+    Return ``count`` finite, increasing knot times spanning at most MAX_DURATION.
+
+    Consecutive times must be at least MIN_STEP apart once shifted to start at 0, as the
+    planner shifts them; the times are returned as given.
+    """
     times = numbers(list(values), flag, count, 'the times of start, waypoints and goal')
-    if np.any(np.diff(times) <= 0):
+    # Compared, not subtracted, and the span in Python floats: the difference of -1e308 and
+    # 1e308 is inf, which numpy would also warn about.
+    if np.any(times[1:] <= times[:-1]):
         raise ValueError(f'{flag} must be strictly increasing, got {shown(times)}')
-    if times[-1] - times[0] > MAX_DURATION:
+    if float(times[-1]) - float(times[0]) > MAX_DURATION:
         raise ValueError(f'{flag} must span at most {MAX_DURATION:g} s, got {shown(times)}')
+    steps = np.diff(times - times[0])
+    if np.any(steps < MIN_STEP):
+        i = int(np.argmin(steps))
+        raise ValueError(f'{flag} must be at least {MIN_STEP:g} s apart, got'
+                         f' {float(times[i])!r} then {float(times[i + 1])!r} (times {i + 1}'
+                         f' and {i + 2})')
     return times.tolist()
+
+
+def _quoted(text: str) -> str:
+    """Return ``text`` cut to QUOTED_CHARS for an error message."""
+    return text if len(text) <= QUOTED_CHARS else text[:QUOTED_CHARS - 3] + '...'
+
+
+def _finite(row: dict, label: str) -> dict:
+    """Return a row of floats if every value is finite, else refuse it naming the key."""
+    for key, value in row.items():
+        if not math.isfinite(value):
+            raise ValueError(f'{label} must be finite numbers (a number beyond'
+                             f' {sys.float_info.max:.6g} reads as inf), got {_quoted(key)} ='
+                             f' {value!r}')
+    return row
+
+
+class _Pairs(tuple):
+    """A JSON object as its (key, value) pairs, so that a repeated key can be refused."""
 
 
 def _json_rows(text: str, where: str) -> List[dict]:
     try:
-        rows = json.loads(text)
+        # Integers are read as floats: 10**400 becomes inf, refused by name below, instead of
+        # an int that float() cannot convert or one too long for int() to parse at all.
+        rows = json.loads(text, parse_int=float, object_pairs_hook=_Pairs)
     except json.JSONDecodeError as error:
         raise ValueError(f'{where} is not JSON: {error.msg} at line {error.lineno}') from None
+    except RecursionError:
+        raise ValueError(f'{where} is not a list of rows: it is nested too deeply') from None
     if not isinstance(rows, list):
         raise ValueError(f'{where} must be a JSON list of rows')
     out = []
-    for i, row in enumerate(rows):
-        if isinstance(row, list):
+    for i, row in enumerate(rows, 1):
+        if isinstance(row, _Pairs):
+            keys = [key for key, _ in row]
+            repeated = [key for key, count in Counter(keys).items() if count > 1]
+            if repeated:
+                raise ValueError(f'{where} row {i} has the key {_quoted(repeated[0])!r} more'
+                                 ' than once')
+            row = dict(row)
+        elif isinstance(row, list):
             row = dict(zip('xyzw' if len(row) == 4 else 'abc', row)) if len(row) in (3, 4) \
                 else {'?': row}
         if not isinstance(row, dict) or not all(
-                isinstance(v, (int, float)) and not isinstance(v, bool) for v in row.values()):
-            raise ValueError(f'{where} row {i + 1} must be an object of numbers (x y z w or'
-                             f' a b c, and time) or a list of 3 or 4 numbers, got {row!r}')
-        out.append({str(k): float(v) for k, v in row.items()})
+                isinstance(v, float) for v in row.values()):
+            raise ValueError(f'{where} row {i} must be an object of numbers (x y z w or'
+                             f' a b c, and time) or a list of 3 or 4 numbers, got'
+                             f' {describe(row)}')
+        out.append(_finite(row, f'{where} row {i}'))
     return out
 
 
 def _csv_rows(text: str, where: str) -> List[dict]:
-    lines = [line for line in csv.reader(io.StringIO(text)) if any(c.strip() for c in line)]
-    if not lines:
+    header, out = None, []
+    try:
+        for line in csv.reader(io.StringIO(text)):
+            if not any(cell.strip() for cell in line):
+                continue
+            if header is None:
+                header = [name.strip() for name in line]
+                repeated = [name for name, count in Counter(header).items()
+                            if name and count > 1]
+                if repeated:
+                    raise ValueError(f'{where} header names the column'
+                                     f' {_quoted(repeated[0])!r} more than once')
+                continue
+            label = f'{where} row {len(out) + 1}'
+            if len(line) != len(header):
+                raise ValueError(f'{label} has {len(line)} cells, the header {len(header)}:'
+                                 f' {_quoted(",".join(line))}')
+            try:
+                # An empty cell is no value: a time column empty on some rows is refused
+                # below.
+                row = {name: float(cell) for name, cell in zip(header, line) if cell.strip()}
+            except ValueError:
+                raise ValueError(f'{label} must be numbers, got'
+                                 f' {_quoted(",".join(line))}') from None
+            out.append(_finite(row, label))
+    except csv.Error as error:  # a cell over the csv module's field limit, say
+        place = 'header' if header is None else f'row {len(out) + 1}'
+        raise ValueError(f'{where} {place} is not CSV: {error}') from None
+    if header is None:
         raise ValueError(f'{where} is empty')
-    header = [name.strip() for name in lines[0]]
-    out = []
-    for i, line in enumerate(lines[1:]):
-        if len(line) != len(header):
-            raise ValueError(f'{where} row {i + 1} has {len(line)} cells, the header'
-                             f' {len(header)}: {",".join(line)}')
-        try:
-            # An empty cell is no value: a time column empty on some rows is refused below.
-            out.append({name: float(cell) for name, cell in zip(header, line) if cell.strip()})
-        except ValueError:
-            raise ValueError(f'{where} row {i + 1} must be numbers, got'
-                             f' {",".join(line)}') from None
     return out
 
 
-def read_waypoints(path: str, sequence: Optional[str], why: str, degrees: bool
-                   ) -> Tuple[List[np.ndarray], Optional[List[float]], List[str]]:
-    """
-    Return the K rotation matrices of a --waypoints file, its times (or None) and warnings.
+class Waypoints(NamedTuple):
+    """The orientations of a --waypoints file, start first and goal last."""
 
-    The times are as given, not yet checked (:func:`knot_times`).  The file is JSON if its
-    text begins with ``[``, else CSV with a header row.
+    matrices: List[np.ndarray]  # K rotation matrices (3, 3)
+    kinds: List[str]  # each row's form: 'quaternion' or 'euler'
+    times: Optional[List[float]]  # as given, not yet checked (knot_times); None: no column
+    warnings: List[str]
+
+
+def read_waypoints(path: str, sequence: Optional[str], why: str, degrees: bool) -> Waypoints:
+    """
+    Return the K orientations of a --waypoints file, their forms, times and warnings.
+
+    The file is JSON if its text begins with ``[``, else CSV with a header row; a UTF-8
+    byte-order mark before either is skipped.
     """
     where = f'--waypoints {path!r}'
     try:
-        with open(path, encoding='utf-8') as stream:
+        with open(path, encoding='utf-8-sig') as stream:
             text = stream.read()
     except OSError as error:
         raise ValueError(f'{where} cannot be read: {error.strerror}') from None
@@ -227,20 +310,24 @@ def read_waypoints(path: str, sequence: Optional[str], why: str, degrees: bool
     if any(timed) and not all(timed):
         raise ValueError(f'{where} has a time on row {timed.index(True) + 1} but not on'
                          f' row {timed.index(False) + 1}: give one on every row or none')
-    matrices, warnings = [], []
+    matrices, kinds, warnings = [], [], []
     for i, row in enumerate(rows):
         label = f'{where} row {i + 1}'
         keys = sorted(set(row) - {'time'})
         if keys == sorted('xyzw'):
             matrix, more = unit_quaternion([row[k] for k in 'xyzw'], label)
             matrices.append(matrix)
+            kinds.append('quaternion')
             warnings += more
         elif keys == sorted('abc'):
             matrices.append(euler([row[k] for k in 'abc'], label, sequence, why, degrees))
+            kinds.append('euler')
         else:
             raise ValueError(f'{label} must hold x y z w (a quaternion) or a b c (Euler'
-                             f' angles), and optionally time; got {" ".join(keys) or "nothing"}')
-    return matrices, [row['time'] for row in rows] if all(timed) else None, warnings
+                             f' angles), and optionally time; got'
+                             f' {_quoted(" ".join(keys)) or "nothing"}')
+    return Waypoints(matrices, kinds, [row['time'] for row in rows] if all(timed) else None,
+                     warnings)
 
 
 def euler_sequence(args: argparse.Namespace) -> Optional[str]:
@@ -266,8 +353,28 @@ def check_output(path: Optional[str], flag: str) -> None:
         raise ValueError(f'{flag} {path!r} is in a directory that is not writable')
 
 
-def write_atomic(path: str, flag: str, write: Callable[[BinaryIO], None]) -> None:
-    """Write ``path`` through a temporary file beside it, so it is whole or untouched."""
+def _same_file(first: str, second: str) -> bool:
+    """Return True if two paths name one file: the same after links, or hard links."""
+    if os.path.realpath(first) == os.path.realpath(second):
+        return True
+    try:
+        return os.path.samefile(first, second)
+    except OSError:  # one does not exist yet, so they differ
+        return False
+
+
+def check_distinct(files: Sequence[Tuple[str, Optional[str]]]) -> None:
+    """Refuse, before any work, two (flag, path) outputs that are one file however spelled."""
+    named = [(flag, path) for flag, path in files if path is not None]
+    for i, (flag, path) in enumerate(named):
+        for other, before in named[:i]:
+            if _same_file(before, path):
+                raise ValueError(f'{other} {before!r} and {flag} {path!r} are the same file:'
+                                 ' name two')
+
+
+def _temporary(path: str, flag: str, data: bytes) -> str:
+    """Write ``data`` to a new temporary file beside ``path``, as an ordinary file; its name."""
     directory = os.path.dirname(os.path.abspath(path))
     try:
         handle, temporary = tempfile.mkstemp(dir=directory, prefix='.so3-interp-')
@@ -275,14 +382,41 @@ def write_atomic(path: str, flag: str, write: Callable[[BinaryIO], None]) -> Non
         raise ValueError(f'{flag} {path!r} cannot be written: {error.strerror}') from None
     try:
         with os.fdopen(handle, 'wb') as stream:
-            write(stream)
+            stream.write(data)
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(temporary, 0o666 & ~umask)  # mkstemp's 0600, as an ordinary new file
-        os.replace(temporary, path)
     except OSError as error:
         os.unlink(temporary)
         raise ValueError(f'{flag} {path!r} cannot be written: {error.strerror}') from None
     except BaseException:
         os.unlink(temporary)
         raise
+    return temporary
+
+
+def write_files(files: Sequence[Tuple[str, str, bytes]]) -> None:
+    """
+    Write every (path, flag, data) whole, or none of them.
+
+    Each is written to a temporary file beside its path first, and only once all are
+    written are they renamed into place, so a file that cannot be written (a full disk, a
+    directory that refuses it) leaves every path as it was.  Only a rename can still fail
+    after another succeeded, in a race with whoever changes the directory meanwhile.
+    """
+    pending = []  # (temporary, path, flag), not renamed yet
+    try:
+        for path, flag, data in files:
+            pending.append((_temporary(path, flag, data), path, flag))
+        while pending:
+            temporary, path, flag = pending[0]
+            try:
+                os.replace(temporary, path)
+            except OSError as error:
+                raise ValueError(f'{flag} {path!r} cannot be written: {error.strerror}'
+                                 ) from None
+            pending.pop(0)
+    finally:
+        for temporary, _, _ in pending:
+            with contextlib.suppress(OSError):
+                os.unlink(temporary)

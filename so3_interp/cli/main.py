@@ -14,24 +14,25 @@ import math
 import os
 import sys
 import time
-from typing import Callable, List, Optional, TextIO
+from typing import Any, Callable, List, NamedTuple, Optional, TextIO
 
 import numpy as np
 
 from . import formats, plots
-from .args import (add_boundaries, add_waypoints, boundary, check_output, euler,
-                   euler_sequence, knot_times, Parser, read_waypoints, shown, unit_quaternion,
-                   write_atomic)
+from .args import (add_boundaries, add_waypoints, boundary, check_distinct, check_output,
+                   euler, euler_sequence, knot_times, Parser, read_waypoints, shown,
+                   unit_quaternion, write_files)
 from .. import study
 from ..comparison.candidates import compare, MAX_SAMPLES
 from ..comparison.near_lock import check_lock_tolerance, LOCK_TOLERANCE, MAX_LOCK_TOLERANCE
 from ..paths.lines import COMBINATIONS, TRANSITIONS
 from ..paths.metrics import NORMS
-from ..planner import plan, PLAN_PARAMETERIZATIONS, PlanRequest
+from ..planner import Plan, plan, PLAN_PARAMETERIZATIONS, PlanRequest
 from ..rotations.quaternions import quaternion_from_matrix
 from ..rotations.sequences import SEQUENCES
-from ..rotations.validation import integer
-from ..trajectory.timing import ACCEL_FRACTION, PROFILES
+from ..rotations.validation import integer, Number
+from ..trajectory.timing import (ACCEL_FRACTION, ANGULAR_ACCELERATION, ANGULAR_VELOCITY,
+                                 DURATION, MAX_DURATION, PROFILES)
 
 PROG = 'so3-interp'
 DEGREES_HELP = ('Euler angles given and all angles printed are in degrees (default: radians);'
@@ -80,34 +81,49 @@ def _warn(message: str) -> None:
     sys.stderr.write(f'{PROG}: warning: {message}\n')
 
 
+def _dest(flag: str) -> str:
+    """Return the attribute of ``flag`` on the parsed arguments: --max-x-y is max_x_y."""
+    return flag[2:].replace('-', '_')
+
+
+class Output(NamedTuple):
+    """What a command made, to be written only once all of it is made."""
+
+    text: str  # for stdout or --output
+    figure: Any  # the matplotlib Figure for --plot, or None
+    warnings: List[str]  # for stderr, on success only
+
+
 def _samples(args: argparse.Namespace) -> int:
     return integer(args.samples, '--samples', 2, MAX_SAMPLES)
 
 
-def _limit(args: argparse.Namespace, flag: str) -> float:
-    """Return a rate limit in radians: finite, >= 0 (0: none), in degrees with --degrees."""
-    value = getattr(args, flag[2:].replace('-', '_'))
+def _limit(args: argparse.Namespace, flag: str, rule: Number) -> float:
+    """Return a rate limit in radians within ``rule`` (0: none), in degrees with --degrees."""
+    value = getattr(args, _dest(flag))
     if value is None:
         return 0.0
     if not math.isfinite(value) or value < 0:
         raise ValueError(f'{flag} must be a finite number >= 0 (0: no limit), got {value:g}')
-    return math.radians(value) if args.degrees else value
+    if args.degrees:
+        return rule.check(value, flag, math.radians(1.0), rule.unit.replace('rad', 'deg'))
+    return rule.check(value, flag)
 
 
 def _prepare_plot(args: argparse.Namespace) -> None:
     """Fail before any work if --plot cannot be done."""
     if args.plot is not None:
+        plots.plot_format(args.plot)
         plots.require_matplotlib()
         check_output(args.plot, '--plot')
 
 
-def _ends(args: argparse.Namespace, sequence: Optional[str], why: str):
-    """Return the two boundary matrices and their input kinds; warnings go to stderr."""
+def _ends(args: argparse.Namespace, sequence: Optional[str], why: str, warnings: List[str]):
+    """Return the two boundary matrices and their input kinds; warnings join ``warnings``."""
     matrices, kinds = [], []
     for end in ('start', 'goal'):
-        matrix, kind, warnings = boundary(args, end, sequence, why)
-        for warning in warnings:
-            _warn(warning)
+        matrix, kind, more = boundary(args, end, sequence, why)
+        warnings += more
         matrices.append(matrix)
         kinds.append(kind)
     return matrices, kinds
@@ -118,12 +134,14 @@ def _through(args: argparse.Namespace) -> bool:
     return bool(args.via) or args.waypoints is not None or args.times is not None
 
 
-def _orientations(args: argparse.Namespace, sequence: Optional[str], why: str):
+def _orientations(args: argparse.Namespace, sequence: Optional[str], why: str,
+                  warnings: List[str]):
     """
-    Return the K >= 2 rotation matrices, start to goal, and their knot times or None.
+    Return the K >= 2 rotation matrices, start to goal, their input kinds and knot times.
 
     They come from --start, the --via and --via-quat in command-line order and --goal, or
-    all from a --waypoints file; warnings go to stderr.
+    all from a --waypoints file; the times are None without --times or a time column.
+    Warnings join ``warnings``.
     """
     times = None
     if args.waypoints is not None:
@@ -137,52 +155,54 @@ def _orientations(args: argparse.Namespace, sequence: Optional[str], why: str):
             flag, values = args.via[0]
             raise ValueError(f'{flag} {shown(values)} is not for {where}: the file holds'
                              ' every orientation, the waypoints too')
-        matrices, times, warnings = read_waypoints(args.waypoints, sequence, why,
-                                                   args.degrees)
+        matrices, kinds, times, more = read_waypoints(args.waypoints, sequence, why,
+                                                      args.degrees)
+        warnings += more
         if times is not None and args.times is not None:
             raise ValueError(f'--times {shown(args.times)} is not for {where}, which has a'
                              ' time column: give the times once')
         if times is not None:
             times = knot_times(times, f'{where} time', len(matrices))
     else:
-        (start, goal), _ = _ends(args, sequence, why)
-        middle, warnings = [], []
+        (start, goal), (first, last) = _ends(args, sequence, why, warnings)
+        middle, kinds = [], [first]
         for flag, values in args.via or []:
             if flag == '--via':
                 middle.append(euler(values, flag, sequence, why, args.degrees))
+                kinds.append('euler')
             else:
                 matrix, more = unit_quaternion(values, flag)
                 middle.append(matrix)
+                kinds.append('quaternion')
                 warnings += more
         matrices = [start, *middle, goal]
-    for warning in warnings:
-        _warn(warning)
+        kinds.append(last)
     if args.times is not None:
         times = knot_times(args.times, '--times', len(matrices))
-    if times is not None and args.duration is not None:
-        raise ValueError(f'--duration {args.duration:g} is not for knot times (--times or'
-                         ' the time column of --waypoints): they give the duration')
     if _through(args) and args.samples < len(matrices):
         raise ValueError(f'--samples must be at least {len(matrices)} through'
                          f' {len(matrices)} orientations (an interval per segment), got'
                          f' {args.samples}')
-    return matrices, times
+    return matrices, kinds, times
 
 
-def _duration(args: argparse.Namespace) -> float:
-    """Return --duration (default 1), checked: a finite number of seconds > 0."""
+def _duration(args: argparse.Namespace, times) -> float:
+    """Return --duration (default 1), checked: seconds within DURATION, not with ``times``."""
     if args.duration is None:
         return 1.0
+    if times is not None:
+        raise ValueError(f'--duration {args.duration:g} is not for knot times (--times or'
+                         ' the time column of --waypoints): they give the duration')
     if not (math.isfinite(args.duration) and args.duration > 0):
         raise ValueError(f'--duration must be a finite number of seconds > 0, got'
                          f' {args.duration:g}')
-    return args.duration
+    return DURATION.check(args.duration, '--duration')
 
 
 def _timing(args: argparse.Namespace, timing: str, spline: bool) -> List[float]:
     """Return the two rate limits in radians, checked against --timing."""
-    limits = [_limit(args, flag) for flag in ('--max-angular-velocity',
-                                              '--max-angular-acceleration')]
+    limits = [_limit(args, '--max-angular-velocity', ANGULAR_VELOCITY),
+              _limit(args, '--max-angular-acceleration', ANGULAR_ACCELERATION)]
     if timing == 'linear' and limits[1] > 0 and not spline:
         raise ValueError(f'--max-angular-acceleration {args.max_angular_acceleration:g} needs'
                          ' --timing cubic, quintic or trapezoidal: linear steps its velocity'
@@ -201,64 +221,99 @@ def _request(args: argparse.Namespace, matrices, times, parameterization: str, s
         waypoints=quaternions[1:-1], times=() if times is None else times, **options)
 
 
+#: The planner's names of the numbers it may refuse that come from a flag, and the flags.
+PLANNED_FLAGS = {'duration': '--duration', 'max_angular_velocity': '--max-angular-velocity',
+                 'max_angular_acceleration': '--max-angular-acceleration'}
+
+
+def _planned(args: argparse.Namespace, request: PlanRequest) -> Plan:
+    """Return the planner's plan of ``request``; a refusal is a ValueError for the user."""
+    result = plan(request)
+    if result.ok:
+        return result
+    # The planner's reason begins with its own name of the argument and the value it got
+    # (in rad/s with --degrees too, such as a limit that needs more than a day): say the
+    # flag and the value as typed instead.
+    name, value, rest = (result.message.split(' ', 2) + ['', ''])[:3]
+    flag = PLANNED_FLAGS.get(name)
+    typed = None if flag is None else getattr(args, _dest(flag))
+    try:
+        float(value)
+    except ValueError:
+        typed = None  # a reason of another form, such as 'duration must be ...'
+    if typed is None:
+        raise ValueError(result.message)
+    raise ValueError(f'{flag} {typed:g} {rest}')
+
+
 #: The rows of ``compare`` through waypoints, in this order.
 THROUGH_ROWS = SEQUENCES + ('geodesic', 'rotation_vector', 'quaternion', 'spline')
+#: The options of ``compare`` that time a path, which only a path through waypoints has.
+COMPARE_TIMING = ('--timing', '--duration', '--max-angular-velocity',
+                  '--max-angular-acceleration')
+COMPARE_WHY = 'name their sequence with --sequence'
 
 
-def run_compare_through(args: argparse.Namespace, samples: int) -> str:
-    """Plan every parameterization through the waypoints; return its table or JSON."""
+def run_compare_through(args: argparse.Namespace, samples: int, matrices, times,
+                        warnings: List[str]) -> Output:
+    """Plan every parameterization through K >= 3 orientations; their table or JSON."""
     timing = 'linear' if args.timing is None else args.timing
     limits = _timing(args, timing, spline=False)
-    duration = _duration(args)
+    duration = _duration(args, times)
     _prepare_plot(args)
-    matrices, times = _orientations(args, args.sequence, 'name their sequence with --sequence')
     tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
     results = {}
     for name in THROUGH_ROWS:
         # The spline keeps its knot times: linear, stretched as a whole by a limit.
-        result = plan(_request(args, matrices, times, name, samples, duration, limits,
-                               tolerance, timing='linear' if name == 'spline' else timing,
-                               transition='best', combination='best'))
-        if not result.ok:
-            raise ValueError(result.message)
-        results[name] = result
+        results[name] = _planned(args, _request(
+            args, matrices, times, name, samples, duration, limits, tolerance,
+            timing='linear' if name == 'spline' else timing, transition='best',
+            combination='best'))
     document = formats.through_comparison_document(results, args.sequence, args.norm,
                                                    samples, timing, args.degrees)
-    if args.plot is not None:
-        figure = plots.through_figure(
-            {f'{args.sequence} best piecewise': results[args.sequence],
-             'geodesic': results['geodesic'], 'spline': results['spline']},
-            np.stack(matrices), args.degrees)
-        write_atomic(args.plot, '--plot', lambda stream: plots.write_png(figure, stream))
-    return formats.to_json(document) if args.json else formats.through_comparison_text(document)
+    figure = None if args.plot is None else plots.through_figure(
+        {f'{args.sequence} best piecewise': results[args.sequence],
+         'geodesic': results['geodesic'], 'spline': results['spline']},
+        np.stack(matrices), args.degrees)
+    text = formats.to_json(document) if args.json else formats.through_comparison_text(document)
+    return Output(text, figure, warnings)
 
 
-def run_compare(args: argparse.Namespace) -> str:
-    """Compare all 32 candidates of --sequence; return the text to print."""
+def run_compare(args: argparse.Namespace) -> Output:
+    """
+    Compare all 32 candidates of --sequence between two orientations, or go through more.
+
+    Two orientations are the thesis experiment however they are given (--start and --goal,
+    with or without two --times, or a --waypoints file of two rows): its table is on the
+    grid t_i and has no time, so knot times are only checked and the timing options refused.
+    """
     samples = _samples(args)
-    if _through(args):
-        return run_compare_through(args, samples)
-    for flag in ('--timing', '--duration', '--max-angular-velocity',
-                 '--max-angular-acceleration'):
-        if getattr(args, flag[2:].replace('-', '_')) is not None:
-            raise ValueError(f'{flag} is for compare through waypoints only (--via,'
-                             ' --via-quat, --waypoints or --times)')
+    warnings = []
+    matrices, kinds, times = _orientations(args, args.sequence, COMPARE_WHY, warnings)
+    if len(matrices) > 2:
+        return run_compare_through(args, samples, matrices, times, warnings)
+    for flag in COMPARE_TIMING:
+        value = getattr(args, _dest(flag))
+        if value is not None:
+            raise ValueError(f'{flag} is for compare through waypoints only (3 or more'
+                             ' orientations: --via, --via-quat, or a --waypoints file of 3 or'
+                             ' more rows); the table between two orientations has no time,'
+                             f' got {flag} {value if isinstance(value, str) else f"{value:g}"}')
     _prepare_plot(args)
-    (start, goal), kinds = _ends(args, args.sequence, 'name their sequence with --sequence')
     tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
+    start, goal = matrices
     comparison = compare(start, goal, args.sequence, samples, args.norm,
                          lock_tolerance=tolerance)
     alternatives = {name: compare(start, goal, name, samples, args.norm).best.total
                     for name in ('rotation_vector', 'quaternion')}
     document = formats.comparison_document(comparison, kinds, alternatives, args.degrees)
-    if args.plot is not None:
-        figure = plots.comparison_figure(comparison)
-        write_atomic(args.plot, '--plot', lambda stream: plots.write_png(figure, stream))
-    return formats.to_json(document) if args.json else formats.comparison_text(document)
+    figure = None if args.plot is None else plots.comparison_figure(comparison)
+    text = formats.to_json(document) if args.json else formats.comparison_text(document)
+    return Output(text, figure, warnings)
 
 
-def run_path(args: argparse.Namespace) -> str:
-    """Sample one candidate path; return it as CSV or JSON."""
+def run_path(args: argparse.Namespace) -> Output:
+    """Sample one candidate path, as CSV or JSON."""
     samples = _samples(args)
     sequence = euler_sequence(args)
     if args.parameterization not in SEQUENCES:
@@ -273,36 +328,33 @@ def run_path(args: argparse.Namespace) -> str:
                          ' keeps its knot times (linear), stretched as a whole where a limit'
                          ' needs it')
     limits = _timing(args, args.timing, spline)
-    duration = _duration(args)
-    _prepare_plot(args)
     why = (f'say in which sequence with --sequence (one of {", ".join(SEQUENCES)});'
            f' --parameterization {args.parameterization} has none of its own')
-    matrices, times = _orientations(args, sequence, why)
+    warnings = []
+    matrices, _, times = _orientations(args, sequence, why, warnings)
+    duration = _duration(args, times)
+    _prepare_plot(args)
     tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
-    result = plan(_request(args, matrices, times, args.parameterization, samples, duration,
-                           limits, tolerance, combination=args.combination,
-                           transition=args.transition, timing=args.timing))
-    if not result.ok:
-        raise ValueError(result.message)
+    result = _planned(args, _request(args, matrices, times, args.parameterization, samples,
+                                     duration, limits, tolerance,
+                                     combination=args.combination,
+                                     transition=args.transition, timing=args.timing))
     if result.comparison is None:  # through waypoints or knot times, or the spline
-        if args.plot is not None:
-            figure = plots.through_figure({args.parameterization: result},
-                                          np.stack(matrices), args.degrees)
-            write_atomic(args.plot, '--plot', lambda stream: plots.write_png(figure, stream))
-        if args.format == 'json':
-            return formats.to_json(formats.through_document(result, args.degrees))
-        return formats.path_csv(result, args.degrees)
+        figure = None if args.plot is None else plots.through_figure(
+            {args.parameterization: result}, np.stack(matrices), args.degrees)
+        text = formats.to_json(formats.through_document(result, args.degrees)) \
+            if args.format == 'json' else formats.path_csv(result, args.degrees)
+        return Output(text, figure, warnings)
     candidate = result.comparison.select(args.transition, args.combination)
-    if args.plot is not None:
-        figure = plots.path_figure(result, candidate, args.degrees)
-        write_atomic(args.plot, '--plot', lambda stream: plots.write_png(figure, stream))
-    if args.format == 'json':
-        return formats.to_json(formats.path_document(result, candidate, args.degrees))
-    return formats.path_csv(result, args.degrees)
+    figure = None if args.plot is None else \
+        plots.path_figure(result, candidate, args.degrees)
+    text = formats.to_json(formats.path_document(result, candidate, args.degrees)) \
+        if args.format == 'json' else formats.path_csv(result, args.degrees)
+    return Output(text, figure, warnings)
 
 
-def run_study(args: argparse.Namespace) -> str:
-    """Run the random-pair study; return its table or JSON."""
+def run_study(args: argparse.Namespace) -> Output:
+    """Run the random-pair study: its table or JSON."""
     pairs = integer(args.pairs, '--pairs', 1, study.MAX_PAIRS)
     seed = integer(args.seed, '--seed', 0, study.MAX_SEED)
     samples = _samples(args)
@@ -313,11 +365,10 @@ def run_study(args: argparse.Namespace) -> str:
     finally:
         if progress is not None:
             progress.close()
-    if args.plot is not None:
-        figure = plots.study_figure(result)
-        write_atomic(args.plot, '--plot', lambda stream: plots.write_png(figure, stream))
+    figure = None if args.plot is None else plots.study_figure(result)
     document = formats.study_document(result)
-    return formats.to_json(document) if args.json else formats.study_text(document)
+    text = formats.to_json(document) if args.json else formats.study_text(document)
+    return Output(text, figure, [])
 
 
 def _common(parser: argparse.ArgumentParser, plot: bool) -> None:
@@ -326,11 +377,13 @@ def _common(parser: argparse.ArgumentParser, plot: bool) -> None:
                         ' default 100')
     parser.add_argument('--norm', choices=NORMS, default='1', help=NORM_HELP)
     if plot:
-        parser.add_argument('--plot', metavar='FILE.png',
-                            help='also draw a PNG (needs matplotlib: pip install'
-                            " 'so3_interp[plot]')")
+        parser.add_argument('--plot', metavar='FILE',
+                            help='also draw the figure into FILE, in the format its suffix'
+                            ' names: .png, .pdf or .svg (needs matplotlib: pip install'
+                            " 'so3_interp[plot]'); not the file of -o")
     parser.add_argument('-o', '--output', metavar='FILE',
-                        help='write to FILE instead of stdout (whole or not at all)')
+                        help='write to FILE instead of stdout; FILE and the --plot file are'
+                        ' written once all is done, whole or not at all')
 
 
 def _lock_tolerance(parser: argparse.ArgumentParser) -> None:
@@ -341,21 +394,22 @@ def _lock_tolerance(parser: argparse.ArgumentParser) -> None:
 
 
 def _timing_options(parser: argparse.ArgumentParser, compare: bool) -> None:
-    only = ' (through waypoints only)' if compare else ''
+    only = ' (through 3 or more orientations only)' if compare else ''
     parser.add_argument('--timing', choices=PROFILES, default=None if compare else 'linear',
                         help=TIMING_HELP + only)
     parser.add_argument('--duration', type=float, default=None, metavar='T',
-                        help='seconds from the first to the last sample; with a limit, the'
-                        ' least (the path takes longer where a limit needs it); not with'
-                        f' --times; default 1{only}')
+                        help='seconds from the first to the last sample,'
+                        f' {DURATION.low:g} to {DURATION.high:g};'
+                        ' with a limit, the least (the path takes longer where a limit needs'
+                        f' it, up to {MAX_DURATION:g} s); not with --times; default 1{only}')
     parser.add_argument('--max-angular-velocity', type=float, default=None if compare else 0.0,
-                        metavar='W', help='largest |omega| of the timed path, rad/s (deg/s'
-                        f' with --degrees); default 0: no limit{only}')
+                        metavar='W', help='largest |omega| of the timed path,'
+                        f' {ANGULAR_VELOCITY.words()} (deg/s with --degrees); default 0{only}')
     parser.add_argument('--max-angular-acceleration', type=float,
                         default=None if compare else 0.0, metavar='A',
-                        help='largest |alpha| of the timed path, rad/s^2 (deg/s^2 with'
-                        ' --degrees); not with --timing linear (but for the spline); default'
-                        f' 0: no limit{only}')
+                        help='largest |alpha| of the timed path,'
+                        f' {ANGULAR_ACCELERATION.words()} (deg/s^2 with --degrees); not with'
+                        f' --timing linear (but for the spline); default 0{only}')
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -425,15 +479,28 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    """Run the command line; return the exit code (2 for bad arguments)."""
+    """
+    Run the command line; return the exit code (2 for bad arguments).
+
+    The output files are written only once the command's work is done, all or none, and
+    its warnings and text only after them: a run that fails leaves one line on stderr.
+    """
     try:
         args = build_parser().parse_args(argv)
         check_output(args.output, '--output')
-        text = args.run(args)
+        check_distinct([('--plot', args.plot), ('--output', args.output)])
+        output = args.run(args)
+        files = []
+        if output.figure is not None:
+            files.append((args.plot, '--plot',
+                          plots.render(output.figure, plots.plot_format(args.plot))))
         if args.output is not None:
-            write_atomic(args.output, '--output', lambda stream: stream.write(text.encode()))
-        else:
-            sys.stdout.write(text)
+            files.append((args.output, '--output', output.text.encode()))
+        write_files(files)
+        for warning in output.warnings:
+            _warn(warning)
+        if args.output is None:
+            sys.stdout.write(output.text)
             sys.stdout.flush()
     except ValueError as error:
         sys.stderr.write(f'{PROG}: error: {" ".join(str(error).split())}\n')

@@ -4,7 +4,8 @@ Figures of a comparison, of a timed path and of a study, with matplotlib (an opt
 Figures are built with the object API on the Agg canvas: no pyplot state, no display.
 """
 
-from typing import BinaryIO
+import io
+import os
 
 import numpy as np
 
@@ -20,6 +21,8 @@ from ..study import Study, STUDY_PARAMETERIZATIONS
 from ..trajectory.rates import candidate_path
 from ..trajectory.timing import profile
 
+#: The formats --plot writes, named by the file's suffix.
+FORMATS = ('png', 'pdf', 'svg')
 INSTALL_HINT = ('--plot needs matplotlib, which is not installed; install it with'
                 " pip install 'so3_interp[plot]' (or pip install matplotlib)")
 
@@ -173,6 +176,17 @@ def study_figure(study: Study):
     return figure
 
 
-def write_png(figure, stream: BinaryIO, dpi: int = 100) -> None:
-    """Write ``figure`` as PNG to a binary stream."""
-    figure.savefig(stream, format='png', dpi=dpi)
+def plot_format(path: str) -> str:
+    """Return the format (one of FORMATS) that the suffix of --plot ``path`` names."""
+    suffix = os.path.splitext(path)[1]
+    if suffix[1:].lower() not in FORMATS:
+        raise ValueError(f'--plot {path!r} must end in .png, .pdf or .svg, the format it is'
+                         f" written in; got {repr(suffix) if suffix else 'no suffix'}")
+    return suffix[1:].lower()
+
+
+def render(figure, form: str, dpi: int = 100) -> bytes:
+    """Return ``figure`` drawn in format ``form`` (one of FORMATS), in memory."""
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format=form, dpi=dpi)
+    return buffer.getvalue()

@@ -65,8 +65,10 @@ class Number:
         """Describe the accepted values, the bounds divided by ``scale`` and in ``unit``."""
         unit = unit or self.unit
         kind = 'an integer' if self.integer else (unit or 'a number')
-        span = (f"{'(' if self.low_open else '['}{_text(self.low / scale)},"
-                f' {_text(self.high / scale)}]')
+        # An integer's bounds are told in full: 1000000, not 1e+06.
+        text = (lambda bound: str(int(bound))) if self.integer else _text
+        span = (f"{'(' if self.low_open else '['}{text(self.low / scale)},"
+                f' {text(self.high / scale)}]')
         text = f'{kind} in {span}' if not self.integer or not unit else \
             f'{kind} in {span} ({unit})'
         return text + (', or 0: no limit' if self.off else '')

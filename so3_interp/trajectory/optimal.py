@@ -275,12 +275,12 @@ def optimal_law(rates: Rates, limits: Limits, grid: int = GRID) -> Law:
 
 
 def _bound(value: float, cap: float) -> float:
-    """The smaller of a limit divided out (inf or nan where the limit is 0) and a cap."""
+    """Return the smaller of a limit divided out (inf or nan where the limit is 0) and a cap."""
     return cap if not value > 0 or math.isnan(value) else min(value, cap)
 
 
 def _jerk_scaled(rates: Rates, limits: Limits, node_omega: np.ndarray) -> Law:
-    """A seven-phase law of s, scaled uniformly until every limit holds on a dense grid."""
+    """Return a seven-phase law of s, scaled until every limit holds on a dense grid."""
     # The path's largest |omega_s| stands in for the geodesic's theta.
     speed = float(np.max(np.linalg.norm(node_omega, axis=-1)))
     law = seven_phase(1.0, _bound(limits.velocity / speed, limits.speed),

@@ -231,7 +231,7 @@ def _at_least(total: float, needs) -> float:
 
 
 def _unit_jerk(rates: Rates, u: np.ndarray) -> float:
-    """The peak |d alpha / d tau| of the quintic at T = 1 over u, by the chain rule."""
+    """Return the peak |d alpha / d tau| of the quintic at T = 1 over u (chain rule)."""
     s, speed, acceleration = profile('quintic', u)
     third = 60 + u * (360 * u - 360)
     omega_s, alpha_s = rates(s)
