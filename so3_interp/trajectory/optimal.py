@@ -11,16 +11,17 @@ and u = s'' (dx/ds = 2u) the limits are, at every s,
 - and, from the joint limits of an Euler line, ``s' <= max_speed`` and ``|s''| <=
   max_speed_rate``.
 
-The fastest s(tau) is found as toppra finds it (reachability on x = s'^2), but second-order:
-on GRID intervals of s, u is constant on each interval (x linear in s, exact kinematics) and
-the limits hold exactly at its midpoint, where x is the mean of the ends; a backward pass
-gives the largest x from which the end can still be reached at rest, a forward pass the
-largest reachable x below it.  Each step has a closed form (a line through a ball), so a pass
-is a loop of scalar arithmetic.  Each step keeps the limits at both of its nodes, so the law errs
-on the slow side, by about 0.02 / GRID relative in the duration, and between nodes by
-the curvature of the rates over one interval (below 1e-7 relative on the thesis pair);
-:func:`so3_interp.trajectory.timing.time_path` then checks it densely and slows it by the
-factor that removes any excess.
+The fastest s(tau) is found as toppra finds it, by reachability on x = s'^2: on a grid of s
+(GRID intervals; SPLINE_GRID per segment of the spline, its knots among the nodes), u is
+constant on each interval (x linear in s, exact kinematics) and the limits hold at both of
+its nodes; a backward pass gives the largest x from which the end can still be reached at
+rest, a forward pass the largest reachable x below it.  Each step has a closed form (the
+largest x on a line through a ball), so a pass is a loop of scalar arithmetic.  Holding the
+limits at both ends with one u, the law errs on the slow side, by about 0.02 to 0.3 / GRID
+relative in the duration (first order), and between nodes it may exceed a limit by the
+curvature of the rates over one interval (second order, below 1e-7 relative on the thesis
+pair); :func:`so3_interp.trajectory.timing.time_law` checks every node and sample and slows
+the law by the factor that removes any excess.
 
 A path whose omega_s is constant and alpha_s zero (the geodesic) gets the closed form instead:
 bang-coast-bang, T = theta / w + w / a (or 2 sqrt(theta / a) for a short turn), and with a
@@ -36,11 +37,12 @@ from typing import Callable, Optional, Tuple
 import numpy as np
 
 #: Intervals of s of the optimal law's grid, for a line between two orientations.  The law
-#: errs on the slow side by about 0.02 / GRID relative: 6e-5 at 400 on the thesis pair's best
-#: ZYZ line; each interval costs about 1.5 us of the two scalar sweeps.
+#: errs on the slow side by 0.02 / GRID (the best ZYZ line of the thesis pair, 6e-5 at 400)
+#: to 0.3 / GRID (nlerp); each interval costs about 1.5 us of the two scalar sweeps.
 GRID = 400
-#: Intervals per segment of the spline through waypoints, which turns harder than a line.
-SPLINE_GRID = 512
+#: Intervals per segment of the spline through waypoints: its error, at most 6.4e-4 relative
+#: over six sets of six Haar-random orientations at 256, halves with each doubling.
+SPLINE_GRID = 256
 #: Points of the dense check of a jerk-limited law on a curved path, and the step (in s) of
 #: the central difference that gives d alpha_s / ds for its jerk.
 CHECK_GRID = 1025
@@ -64,6 +66,8 @@ class Law:
     v: np.ndarray  # (P,)
     a: np.ndarray  # (P,)
     jerk: np.ndarray  # (P,)
+    # omega_s and alpha_s (P + 1, 3) at the pieces' ends, where the law was found on them.
+    node_rates: Optional[Tuple[np.ndarray, np.ndarray]] = None
 
     @property
     def duration(self) -> float:
@@ -73,7 +77,7 @@ class Law:
     def scaled(self, factor: float) -> 'Law':
         """Return the same motion slowed uniformly by ``factor`` (tau -> factor tau)."""
         return Law(self.t * factor, self.s, self.v / factor, self.a / factor**2,
-                   self.jerk / factor**3)
+                   self.jerk / factor**3, self.node_rates)
 
     def time_at(self, s: np.ndarray) -> np.ndarray:
         """Return the times (N,) at which the motion reaches the parameters s (N,) in [0, 1]."""
@@ -160,15 +164,17 @@ def _pieces(phases) -> Law:
     return Law(*(np.array(values) for values in (t, s, v, a, jerk)))
 
 
-def reachability(node_omega: np.ndarray, node_alpha: np.ndarray, limits: Limits) -> Law:
+def reachability(nodes: np.ndarray, node_omega: np.ndarray, node_alpha: np.ndarray,
+                 limits: Limits) -> Law:
     """
-    Return the time-optimal law on the uniform grid of s with these rates at its nodes.
+    Return the time-optimal law on the grid ``nodes`` of s with these rates at its nodes.
 
-    ``node_omega`` and ``node_alpha`` (M + 1, 3) are omega_s and alpha_s at the nodes of M
-    intervals; ``limits.acceleration`` or ``limits.speed_rate`` must bound the acceleration.
+    ``nodes`` (M + 1,) increase from 0 to 1; ``node_omega`` and ``node_alpha`` (M + 1, 3) are
+    omega_s and alpha_s there; ``limits.acceleration`` or ``limits.speed_rate`` must bound
+    the acceleration.
     """
-    m = len(node_omega) - 1
-    step = 2.0 / m  # x moves by 2 u ds: twice the interval
+    m = len(nodes) - 1
+    step = 2.0 * np.diff(nodes)  # x moves by 2 u ds: twice each interval
     b2 = np.einsum('ij,ij->i', node_omega, node_omega)
     # The velocity limit and the joint rate limit cap x at every node.
     cap = np.full(m + 1, limits.speed**2)
@@ -199,34 +205,35 @@ def reachability(node_omega: np.ndarray, node_alpha: np.ndarray, limits: Limits)
                            (ab[at] + sign * b2[at] / step) * sign / (step * c2), square / c2,
                            cross2[at] / (step * c2)**2)
     else:
-        free = (np.ones(m), np.full(m, np.inf), np.zeros(m))
+        free = (np.ones(m), np.full(m, math.inf), np.zeros(m))
         lines = {'f': free * 2, 'b': free * 2}
     cap[0] = cap[-1] = 0.0
     # Backward from rest at s = 1: the largest x from which the end can still be reached.
-    top = _sweep(cap[-2::-1].tolist(), [v[::-1].tolist() for v in lines['b']], rate)[::-1]
-    x = _sweep(top[1:], [v.tolist() for v in lines['f']], rate)
+    top = _sweep(cap[-2::-1].tolist(), [v[::-1].tolist() for v in lines['b']],
+                 rate[::-1].tolist())[::-1]
+    x = _sweep(top[1:], [v.tolist() for v in lines['f']], rate.tolist())
     x = np.array(x)
     root = np.sqrt(x)
     with np.errstate(divide='ignore'):
         dt = step / (root[:-1] + root[1:])
     t = np.concatenate([[0.0], np.cumsum(dt)])
-    return Law(t, np.linspace(0.0, 1.0, m + 1)[:-1], root[:-1], (x[1:] - x[:-1]) / step,
-               np.zeros(m))
+    return Law(t, nodes[:-1], root[:-1], (x[1:] - x[:-1]) / step, np.zeros(m),
+               (node_omega, node_alpha))
 
 
-def _sweep(bound, lines, rate):
+def _sweep(bound, lines, rates):
     """
     Step from rest along the nodes, each time to the largest next x the limits allow.
 
     ``lines`` holds, per step, the coefficients (p, q, w) of the two limits (one at each
-    node) on the next x = p x + sqrt(q - w x^2); ``rate`` bounds the step of x (the joint
+    node) on the next x = p x + sqrt(q - w x^2); ``rates`` bound each step of x (the joint
     acceleration limit), ``bound`` (one per node after the first) caps the next x.  The
     scalar loop is the one sequential part of the law; everything else is numpy.
     """
     sqrt = math.sqrt
     value = 0.0
     out = [0.0]
-    for cap, p1, q1, w1, p2, q2, w2 in zip(bound, *lines):
+    for cap, rate, p1, q1, w1, p2, q2, w2 in zip(bound, rates, *lines):
         square = value * value
         root = q1 - w1 * square
         best = p1 * value + (sqrt(root) if root > 0.0 else 0.0)
@@ -250,18 +257,21 @@ def constant_rate(omega: np.ndarray, alpha: np.ndarray) -> Optional[float]:
     return float(np.linalg.norm(omega[0]))
 
 
-def optimal_law(rates: Rates, limits: Limits, grid: int = GRID) -> Law:
+def optimal_law(rates: Rates, limits: Limits, nodes: Optional[np.ndarray] = None) -> Law:
     """
     Return the fastest rest-to-rest law s(tau) of the path with ``rates`` under ``limits``.
 
-    Exact (closed form) on constant-rate paths; else the reachability law on ``grid``
-    intervals, or with a jerk limit the seven-phase law scaled until it holds (module
-    docstring).  The result is not yet checked against the samples (:func:`checked`).
+    Exact (closed form) on constant-rate paths; else the reachability law on the grid
+    ``nodes`` of s (GRID uniform intervals by default; a path whose rates have kinks, as
+    the spline at its knots, should have them among the nodes), or with a jerk limit the
+    seven-phase law scaled until it holds (module docstring).  The result is not yet checked
+    against the samples (:func:`so3_interp.trajectory.timing.time_law` does).
     """
     if not (limits.velocity > 0 or limits.acceleration > 0 or limits.jerk > 0):
         # Bounds on s' and s'' alone (an Euler line's joint limits): a 1-D problem in s.
         return seven_phase(1.0, limits.speed, limits.speed_rate)
-    omega, alpha = rates(np.linspace(0.0, 1.0, grid + 1))
+    nodes = np.linspace(0.0, 1.0, GRID + 1) if nodes is None else nodes
+    omega, alpha = rates(nodes)
     speed = constant_rate(omega, alpha)
     if speed == 0.0:  # no motion: a law of zero duration
         return Law(np.zeros(2), np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1))
@@ -271,7 +281,7 @@ def optimal_law(rates: Rates, limits: Limits, grid: int = GRID) -> Law:
                            limits.jerk / speed if limits.jerk > 0 else math.inf)
     if limits.jerk > 0:
         return _jerk_scaled(rates, limits, omega)
-    return reachability(omega, alpha, limits)
+    return reachability(nodes, omega, alpha, limits)
 
 
 def _bound(value: float, cap: float) -> float:

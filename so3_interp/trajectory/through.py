@@ -172,17 +172,24 @@ def _optimal_spline(spline: RotationSpline, tau: np.ndarray, limits: Limits) -> 
     fraction = (tau - times[piece]) / np.diff(times)[piece]
     fraction[tau >= times[-1]] = 1.0
     knots_s = (times - times[0]) / span
+    knots_s[-1] = 1.0
+    # SPLINE_GRID intervals per segment, the knots among the nodes: alpha has a kink there.
+    nodes = np.concatenate([np.linspace(a, b, SPLINE_GRID + 1)[:-1]
+                            for a, b in zip(knots_s[:-1], knots_s[1:])] + [[1.0]])
     arrivals = []
 
     def place(law):
         # Each sample at its fraction of its segment's time: the knots among the samples.
-        at = law.time_at(knots_s)
+        if law.node_rates is not None:  # the knots are nodes: their times are the law's
+            at = law.t[::SPLINE_GRID].copy()
+        else:
+            at = law.time_at(knots_s)
         at[0], at[-1] = 0.0, law.duration
         arrivals.append(at)
         return at[piece] + fraction * (at[piece + 1] - at[piece])
 
-    law = optimal_law(rates, limits, SPLINE_GRID * (times.size - 1))
-    timed = time_law(rates, law, np.zeros(0), 0.0, limits, place=place)
+    timed = time_law(rates, optimal_law(rates, limits, nodes), np.zeros(0), 0.0, limits,
+                     place=place)
     factor = timed.duration / float(arrivals[-1][-1])
     # The knots' samples lie exactly on their waypoints, whatever the bisection left.
     s = np.where(fraction == 0.0, knots_s[piece], np.where(fraction == 1.0, knots_s[piece + 1],

@@ -266,10 +266,25 @@ def time_law(rates: Rates, law: Law, t: np.ndarray, duration: float, limits: Lim
         law = seven_phase(1.0, 1.0 / duration, 4.0 / duration**2)
     samples = t * law.duration if place is None else place(law)
     n = samples.size
-    corners = np.concatenate([law.t, np.nextafter(law.t[1:-1], 0.0)])
-    tau = np.clip(np.concatenate([samples, np.linspace(0.0, law.duration, LAW_CHECK), corners]),
-                  0.0, law.duration)
-    s, speed, acceleration, omega, alpha, jerk = motion(rates, law, tau, limits.jerk > 0)
+    if law.node_rates is None:  # few pieces: their corners and a dense grid in time
+        corners = np.concatenate([law.t, np.nextafter(law.t[1:-1], 0.0),
+                                  np.linspace(0.0, law.duration, LAW_CHECK)])
+        tau = np.clip(np.concatenate([samples, corners]), 0.0, law.duration)
+        s, speed, acceleration, omega, alpha, jerk = motion(rates, law, tau, limits.jerk > 0)
+    else:
+        s, speed, acceleration, omega, alpha, jerk = motion(
+            rates, law, np.clip(samples, 0.0, law.duration), limits.jerk > 0)
+        tau = samples
+        # A law found on a grid is checked at every node, with the s'' of either side,
+        # from the rates the law was found with: no second evaluation of the path.
+        node_omega, node_alpha = law.node_rates
+        node_speed = np.append(law.v, 0.0)
+        for side in (np.append(law.a, law.a[-1]), np.insert(law.a, 0, law.a[0])):
+            omega = np.concatenate([omega, node_omega * node_speed[:, None]])
+            alpha = np.concatenate([alpha, node_alpha * (node_speed**2)[:, None]
+                                    + node_omega * side[:, None]])
+            speed = np.concatenate([speed, node_speed])
+            acceleration = np.concatenate([acceleration, side])
     factor = stretch(speed, acceleration, omega, alpha, jerk, limits)
     factor = factor if fit or factor > 1.0 else 1.0
     factor = max(factor, duration / law.duration)
