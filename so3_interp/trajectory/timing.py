@@ -275,15 +275,22 @@ def time_law(rates: Rates, law: Law, t: np.ndarray, duration: float, limits: Lim
         s, speed, acceleration, omega, alpha, jerk = motion(
             rates, law, np.clip(samples, 0.0, law.duration), limits.jerk > 0)
         tau = samples
-        # A law found on a grid is checked at every node, with the s'' of either side,
-        # from the rates the law was found with: no second evaluation of the path.
+        # A law found on a grid is checked at every node, with the s'' of either side, from
+        # the rates the law was found with, and at the middle of every interval, where x is
+        # the mean of its ends: what is left between is of third order in the interval.
         node_omega, node_alpha = law.node_rates
         node_speed = np.append(law.v, 0.0)
-        for side in (np.append(law.a, law.a[-1]), np.insert(law.a, 0, law.a[0])):
-            omega = np.concatenate([omega, node_omega * node_speed[:, None]])
-            alpha = np.concatenate([alpha, node_alpha * (node_speed**2)[:, None]
-                                    + node_omega * side[:, None]])
-            speed = np.concatenate([speed, node_speed])
+        ends = np.append(law.s, 1.0)
+        middle_omega, middle_alpha = rates((ends[:-1] + ends[1:]) / 2)
+        middle_x = (node_speed[:-1]**2 + node_speed[1:]**2) / 2
+        checks = [(node_omega, node_alpha, node_speed, np.append(law.a, law.a[-1])),
+                  (node_omega, node_alpha, node_speed, np.insert(law.a, 0, law.a[0])),
+                  (middle_omega, middle_alpha, np.sqrt(middle_x), law.a)]
+        for at_omega, at_alpha, at_speed, side in checks:
+            omega = np.concatenate([omega, at_omega * at_speed[:, None]])
+            alpha = np.concatenate([alpha, at_alpha * (at_speed**2)[:, None]
+                                    + at_omega * side[:, None]])
+            speed = np.concatenate([speed, at_speed])
             acceleration = np.concatenate([acceleration, side])
     factor = stretch(speed, acceleration, omega, alpha, jerk, limits)
     factor = factor if fit or factor > 1.0 else 1.0
