@@ -32,7 +32,7 @@ setup(
         'test': ['pytest', 'hypothesis', 'scipy', 'flake8', 'flake8-builtins',
                  'flake8-comprehensions', 'flake8-docstrings', 'flake8-import-order',
                  'flake8-quotes', 'pep8-naming', 'pydocstyle', 'matplotlib',
-                 'catkin_pkg', 'colcon-common-extensions'],
+                 'catkin_pkg', 'colcon-common-extensions', 'ruckig'],
         'plot': ['matplotlib'],
         'ros': ROS,
     },

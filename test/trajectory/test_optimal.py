@@ -75,7 +75,7 @@ def test_the_thesis_pairs_geodesic_takes_the_issues_time():
     (1.8373, W, A, J), (0.2, W, A, J), (0.05, W, A, J), (3.0, 1.0, 0.5, 100.0),
     (1.0, 100.0, 100.0, 1.0), (2.0, 0.3, 50.0, 50.0)])
 def test_the_seven_phases_match_ruckig(theta, velocity, acceleration, jerk):
-    ruckig = pytest.importorskip('ruckig')
+    import ruckig  # a test dependency (the test extra): the one-axis oracle
     generator = ruckig.Ruckig(1)
     state = ruckig.InputParameter(1)
     state.current_position, state.target_position = [0.0], [theta]
