@@ -523,12 +523,51 @@ def bench_trapezoid(fixed) -> str:
                     rows))
 
 
+def figure(path: str) -> None:
+    """Draw abs(omega), abs(alpha) and the jerk over time of the best ZYZ line (doc/timing.md)."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    case = line_case(*quaternions([(30, 50, 70), (70, 150, 80)]))
+    timings = [('optimal', {}), ('optimal', {'max_angular_jerk': JERK}), ('quintic', {})]
+    panels, axes = plt.subplots(3, 1, figsize=(7.0, 7.5), sharex=True)
+    for (timing, extra), style in zip(timings, ('-', '--', ':')):
+        served = case.plan(timing=timing, samples=2001, **extra)
+        tau = served.tau
+        # The jerk by differences of the analytic alpha, at the middle of each interval.
+        jerk = np.linalg.norm(np.diff(served.angular_acceleration, axis=0), axis=-1) / np.diff(tau)
+        label = timing + (', jerk limited' if extra else '') + f' (T = {served.duration:.3f} s)'
+        for axis, values, at in ((axes[0], served.angular_velocity, tau),
+                                 (axes[1], served.angular_acceleration, tau)):
+            axis.plot(at, np.degrees(np.linalg.norm(values, axis=-1)), style, label=label)
+        axes[2].plot((tau[1:] + tau[:-1]) / 2, np.degrees(jerk), style, label=label)
+    for axis, name, limit in ((axes[0], 'abs(omega) (deg/s)', VELOCITY),
+                              (axes[1], 'abs(alpha) (deg/s^2)', ACCELERATION),
+                              (axes[2], 'abs(jerk) (deg/s^3)', JERK)):
+        axis.axhline(math.degrees(limit), color='grey', linewidth=0.8)
+        axis.set_ylabel(name)
+        axis.grid(alpha=0.3)
+    # The jerk-free law steps its alpha: its jerk is unbounded there, off this scale.
+    axes[2].set_ylim(0.0, 2.5 * math.degrees(JERK))
+    axes[0].legend(fontsize=8)
+    axes[0].set_title('Best ZYZ line of the thesis pair: 90 deg/s, 180 deg/s^2, 720 deg/s^3')
+    axes[2].set_xlabel('tau (s)')
+    panels.tight_layout()
+    panels.savefig(path, dpi=80)
+
+
 def main(argv=None) -> int:
     """Run the four items and print their tables."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('--quick', action='store_true',
                         help='coarse grids, 3 random sets, short timings: a smoke run')
+    parser.add_argument('--figure', metavar='FILE.png',
+                        help="draw doc/timing.md's figure instead (needs matplotlib)")
     args = parser.parse_args(argv)
+    if args.figure:
+        figure(args.figure)
+        return 0
     logging.getLogger('toppra').setLevel(logging.ERROR)
     begun = time.perf_counter()
     print('## Timing at the limits (issue 23)' + (' (--quick: not for quoting)'
