@@ -47,7 +47,8 @@ def test_timed_plan_samples_the_same_path_in_time(parameterization, timing):
     assert result.level == 'OK', result.message
     # The thesis's D and the table stay on the grid t_i.
     np.testing.assert_array_equal(result.distances, linear.distances)
-    skip = {'timing', 'peak_angular_velocity', 'peak_angular_acceleration'}
+    skip = {'timing', 'peak_angular_velocity', 'peak_angular_acceleration', 'peak_angle_rates',
+            'peak_angle_accelerations'}
     assert {k: v for k, v in result.report if k not in skip} == \
         {k: v for k, v in linear.report if k not in skip}
     np.testing.assert_allclose(result.tau, np.linspace(0.0, 2.0, 401), rtol=0, atol=1e-15)

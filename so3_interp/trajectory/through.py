@@ -188,7 +188,9 @@ def _optimal_spline(spline: RotationSpline, tau: np.ndarray, limits: Limits) -> 
         arrivals.append(at)
         return at[piece] + fraction * (at[piece + 1] - at[piece])
 
-    timed = time_law(rates, optimal_law(rates, limits, nodes), np.zeros(0), 0.0, limits,
+    law = optimal_law(rates, limits, nodes)
+    # A spline that does not move rests for its knots' span; any other is not slowed.
+    timed = time_law(rates, law, np.zeros(0), span if law.duration == 0.0 else 0.0, limits,
                      place=place)
     factor = timed.duration / float(arrivals[-1][-1])
     # The knots' samples lie exactly on their waypoints, whatever the bisection left.

@@ -170,8 +170,10 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
             raise ValueError('timing optimal needs max_angular_acceleration > 0 (or, on an'
                              ' Euler path, max_angle_acceleration): without an acceleration'
                              ' limit the fastest motion is no motion in time')
-        # As fast as the limits allow: the duration asked for does not slow it.
-        return time_law(rates, optimal_law(rates, limits), t, 0.0, limits)
+        # As fast as the limits allow: the duration asked for does not slow it, but a path
+        # that does not move rests for it.
+        law = optimal_law(rates, limits)
+        return time_law(rates, law, t, duration if law.duration == 0.0 else 0.0, limits)
     if name == 'trapezoidal' and max_angular_velocity > 0 and max_angular_acceleration > 0:
         return time_law(rates, _trapezoid(rates, limits), t, duration, limits, fit=True)
     n = t.size
@@ -263,7 +265,7 @@ def time_law(rates: Rates, law: Law, t: np.ndarray, duration: float, limits: Lim
     those of the same points.
     """
     if law.duration == 0.0:  # the path does not move: rest for the duration
-        law = seven_phase(1.0, 1.0 / duration, 4.0 / duration**2)
+        law = seven_phase(1.0, math.inf, 4.0 / duration**2)
     samples = t * law.duration if place is None else place(law)
     n = samples.size
     if law.node_rates is None:  # few pieces: their corners and a dense grid in time
@@ -297,8 +299,14 @@ def time_law(rates: Rates, law: Law, t: np.ndarray, duration: float, limits: Lim
     factor = max(factor, duration / law.duration)
     total = law.duration * factor
     if total > MAX_DURATION:
-        raise ValueError(f'the limits need a duration of {total:.6g} s for this path, more'
-                         f' than {MAX_DURATION:g} s: raise them')
+        named = [f'{name} {value!r}' for name, value in (
+            ('max_angular_velocity', limits.velocity),
+            ('max_angular_acceleration', limits.acceleration),
+            ('max_angular_jerk', limits.jerk)) if value > 0]
+        if limits.speed < math.inf or limits.speed_rate < math.inf:
+            named.append('the angle limits')
+        raise ValueError(f'{" and ".join(named)} need a duration of {total:.6g} s for this'
+                         f' path, more than {MAX_DURATION:g} s: raise them')
     # Slowing by c divides s' by c, s'' and alpha by c^2, the jerk by c^3.
     speed, acceleration = speed / factor, acceleration / factor**2
     omega, alpha = omega / factor, alpha / factor**2

@@ -234,6 +234,18 @@ def test_optimal_is_never_slower_than_any_other_timing(values, parameterization,
         assert best.duration <= other.duration * (1 + 1e-3), timing
 
 
+@pytest.mark.parametrize('parameterization', ('XYZ', 'geodesic', 'quaternion', 'spline'))
+def test_a_path_that_does_not_move_rests_for_the_duration(parameterization):
+    # Found by the fuzz test: the zero-length law divided by the duration optimal ignores.
+    vias = [QA] if parameterization == 'spline' else ()
+    result = plan(PlanRequest(start=QA, goal=QA, parameterization=parameterization,
+                              timing='optimal', duration=2.0, max_angular_acceleration=A,
+                              waypoints=vias))
+    assert result.ok, result.message
+    assert result.duration == pytest.approx(2.0) and np.all(np.diff(result.tau) > 0)
+    np.testing.assert_allclose(result.angular_velocity, 0.0, atol=1e-12)
+
+
 # --- joint limits and refusals ------------------------------------------------------------
 
 def test_joint_limits_bound_each_angle_and_one_is_met():
