@@ -38,14 +38,14 @@ class ParameterSpec:
 
     @property
     def low(self) -> Optional[float]:
-        """The least value of the descriptor's range (0 where 0 means no limit)."""
+        """Return the least value of the descriptor's range (0 where 0 means no limit)."""
         if self.number is None:
             return None
         return 0.0 if self.number.off else self.number.low
 
     @property
     def high(self) -> Optional[float]:
-        """The largest value of the descriptor's range."""
+        """Return the largest value of the descriptor's range."""
         return None if self.number is None else self.number.high
 
 

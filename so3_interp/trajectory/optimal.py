@@ -71,7 +71,7 @@ class Law:
 
     @property
     def duration(self) -> float:
-        """The time from rest at s = 0 to rest at s = 1."""
+        """Return the time from rest at s = 0 to rest at s = 1."""
         return float(self.t[-1])
 
     def scaled(self, factor: float) -> 'Law':
