@@ -25,9 +25,9 @@ the law by the factor that removes any excess.
 
 A path whose omega_s is constant and alpha_s zero (the geodesic) gets the closed form instead:
 bang-coast-bang, T = theta / w + w / a (or 2 sqrt(theta / a) for a short turn), and with a
-jerk limit the time-optimal seven-phase profile.  A jerk limit on a curved path scales the
-geodesic-like seven-phase profile of s uniformly until every limit holds on the samples and
-a dense grid: jerk-limited everywhere, optimal only on constant-rate paths.
+jerk limit the time-optimal seven-phase profile.  A jerk limit on a curved path scales a
+seven-phase profile, of s or of the path's arc length (the faster), uniformly until every
+limit holds on a dense grid: jerk-limited everywhere, optimal only on constant-rate paths.
 """
 
 from dataclasses import dataclass
@@ -47,6 +47,8 @@ SPLINE_GRID = 256
 #: the central difference that gives d alpha_s / ds for its jerk.
 CHECK_GRID = 1025
 JERK_STEP = 1e-5
+#: Intervals of s on which a curved path's arc length is tabulated for a jerk-limited law.
+ARC_GRID = 64
 
 Rates = Callable[[np.ndarray], Tuple[np.ndarray, np.ndarray]]
 
@@ -289,15 +291,115 @@ def _bound(value: float, cap: float) -> float:
     return cap if not value > 0 or math.isnan(value) else min(value, cap)
 
 
+@dataclass(frozen=True)
+class Warped:
+    """
+    A law of another parameter r of the path, seen in s: s = S(r), S a C2 cubic spline.
+
+    S passes through ``values`` s_k at ``knots`` r_k with the second derivatives
+    ``curvatures`` there (continuous, so that s'' and alpha are: a jump would be an
+    unbounded jerk); the law moves r from 0 to 1, and this object answers as a :class:`Law`
+    of s does.
+    """
+
+    inner: Law
+    knots: np.ndarray  # (G + 1,) r_k, 0 ... 1
+    values: np.ndarray  # (G + 1,) s_k, 0 ... 1
+    curvatures: np.ndarray  # (G + 1,) d^2 s / dr^2 at r_k
+    node_rates = None  # found on no grid of s: checked densely
+
+    @property
+    def t(self) -> np.ndarray:
+        """Return the times of the inner law's corners."""
+        return self.inner.t
+
+    @property
+    def duration(self) -> float:
+        """Return the time from rest at s = 0 to rest at s = 1."""
+        return self.inner.duration
+
+    def scaled(self, factor: float) -> 'Warped':
+        """Return the same motion slowed uniformly by ``factor``."""
+        return Warped(self.inner.scaled(factor), self.knots, self.values, self.curvatures)
+
+    time_at = Law.time_at
+
+    def __call__(self, tau: np.ndarray) -> Tuple[np.ndarray, ...]:
+        """Return s and its first three derivatives at times tau, by the chain rule."""
+        r, speed, acceleration, third = self.inner(tau)
+        k = np.clip(np.searchsorted(self.knots, r, side='right') - 1, 0, self.knots.size - 2)
+        h = self.knots[k + 1] - self.knots[k]
+        before, after = self.knots[k + 1] - r, r - self.knots[k]
+        low, high = self.curvatures[k], self.curvatures[k + 1]
+        a = self.values[k] / h - low * h / 6
+        b = self.values[k + 1] / h - high * h / 6
+        s = (low * before**3 + high * after**3) / (6 * h) + a * before + b * after
+        first = (high * after**2 - low * before**2) / (2 * h) + b - a
+        second = (low * before + high * after) / h
+        third_s = (high - low) / h
+        return (np.clip(s, 0.0, 1.0), first * speed,
+                second * speed**2 + first * acceleration,
+                third_s * speed**3 + 3 * second * speed * acceleration + first * third)
+
+
+#: Gauss-Legendre nodes and weights on [0, 1], five points: the arc length of each interval
+#: to rounding, so that S's values and end slopes agree.
+_NODES, _WEIGHTS = np.polynomial.legendre.leggauss(5)
+_GAUSS = ((1 + _NODES) / 2, _WEIGHTS / 2)
+
+
+def _arc_length(rates: Rates) -> Optional[Tuple[np.ndarray, ...]]:
+    """
+    Return r_k, s_k, the curvatures of S and the length L of the path's arc length r = l / L.
+
+    S is the clamped cubic spline through (r_k, s_k) with the slopes ds/dr = L / abs(omega_s)
+    at both ends.  None where the path nearly stands still somewhere (abs(omega_s) near 0),
+    which no arc length parameterizes smoothly.
+    """
+    s = np.linspace(0.0, 1.0, ARC_GRID + 1)
+    points, weights = _GAUSS
+    inner = (s[:-1, None] + points / ARC_GRID).ravel()
+    speeds = np.linalg.norm(rates(np.concatenate([[0.0, 1.0], inner]))[0], axis=-1)
+    ends, inside = speeds[:2], speeds[2:].reshape(ARC_GRID, -1)
+    if np.min(speeds) <= 1e-3 * np.max(speeds):
+        return None
+    length = np.concatenate([[0.0], np.cumsum(inside @ weights) / ARC_GRID])
+    total = float(length[-1])
+    r = length / total
+    slopes = total / ends
+    # The clamped spline's tridiagonal system for its second derivatives.
+    h = np.diff(r)
+    chord = np.diff(s) / h
+    system = np.diag(np.concatenate([[2 * h[0]], 2 * (h[:-1] + h[1:]), [2 * h[-1]]]))
+    system += np.diag(h, 1) + np.diag(h, -1)
+    right = 6 * np.concatenate([[chord[0] - slopes[0]], np.diff(chord),
+                                [slopes[1] - chord[-1]]])
+    return r, s, np.linalg.solve(system, right), total
+
+
 def _jerk_scaled(rates: Rates, limits: Limits, node_omega: np.ndarray) -> Law:
-    """Return a seven-phase law of s, scaled until every limit holds on a dense grid."""
-    # The path's largest |omega_s| stands in for the geodesic's theta.
-    speed = float(np.max(np.linalg.norm(node_omega, axis=-1)))
-    law = seven_phase(1.0, _bound(limits.velocity / speed, limits.speed),
-                      _bound(limits.acceleration / speed, limits.speed_rate),
-                      limits.jerk / speed)
-    return law.scaled(stretch(*motion(rates, law, np.linspace(0.0, law.duration, CHECK_GRID),
-                                      jerk=True)[1:], limits))
+    """
+    Return a seven-phase law, scaled until every limit holds densely: of s or of arc length.
+
+    Of s, the path's largest abs(omega_s) stands in for the geodesic's theta; of the arc
+    length, the path's length does, and abs(omega) follows the law exactly.  The faster of
+    the two is taken: the arc length wins on lines, whose speed along s varies, and loses on
+    the spline, whose jerk along its arc length has large steps at the knots.
+    """
+    candidates = []
+    arc = _arc_length(rates)
+    for speed, warp in ((float(np.max(np.linalg.norm(node_omega, axis=-1))), None),
+                        (None if arc is None else arc[3], arc)):
+        if speed is None:
+            continue
+        law = seven_phase(1.0, _bound(limits.velocity / speed, limits.speed),
+                          _bound(limits.acceleration / speed, limits.speed_rate),
+                          limits.jerk / speed)
+        if warp is not None:
+            law = Warped(law, *warp[:3])
+        tau = np.linspace(0.0, law.duration, CHECK_GRID)
+        candidates.append(law.scaled(stretch(*motion(rates, law, tau, jerk=True)[1:], limits)))
+    return min(candidates, key=lambda law: law.duration)
 
 
 def motion(rates: Rates, law: Law, tau: np.ndarray, jerk: bool = False):
