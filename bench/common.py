@@ -59,6 +59,17 @@ def machine() -> str:
 
 def median_times(functions, repeats: int, budget: float):
     """Return the median seconds per call of each function, repeats interleaved."""
+    return [statistics.median(samples) for samples in
+            interleaved_times(functions, repeats, budget)]
+
+
+def least_times(functions, repeats: int, budget: float):
+    """Return the least seconds per call of each function, repeats interleaved."""
+    return [min(samples) for samples in interleaved_times(functions, repeats, budget)]
+
+
+def interleaved_times(functions, repeats: int, budget: float):
+    """Return each function's seconds per call in each repeat, about ``budget`` s a repeat."""
     numbers = []
     for fn in functions:
         fn()  # warm-up
@@ -72,7 +83,7 @@ def median_times(functions, repeats: int, budget: float):
             for _ in range(number):
                 fn()
             samples.append((time.perf_counter() - start) / number)
-    return [statistics.median(samples) for samples in times]
+    return times
 
 
 def table(header, rows) -> str:

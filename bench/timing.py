@@ -45,7 +45,7 @@ import sys
 import time
 
 # First: common puts this checkout on sys.path.
-from common import machine, table, verdict
+from common import least_times, machine, table, verdict
 
 import numpy as np  # noqa: I100
 from scipy.spatial.transform import Rotation
@@ -243,24 +243,6 @@ def toppra_duration(problem) -> float:
     if speed is None:
         raise RuntimeError('toppra found the path not controllable')
     return float(np.sum(2.0 * np.diff(problem.gridpoints) / (speed[:-1] + speed[1:])))
-
-
-def least_times(functions, repeats: int, budget: float):
-    """Return the least seconds per call of each function over interleaved repeats."""
-    numbers = []
-    for fn in functions:
-        fn()  # warm-up
-        start = time.perf_counter()
-        fn()
-        numbers.append(max(1, int(budget / max(time.perf_counter() - start, 1e-9))))
-    best = [math.inf] * len(functions)
-    for _ in range(repeats):
-        for k, (fn, number) in enumerate(zip(functions, numbers)):
-            start = time.perf_counter()
-            for _ in range(number):
-                fn()
-            best[k] = min(best[k], (time.perf_counter() - start) / number)
-    return best
 
 
 def ruckig_duration(distance: float) -> float:
