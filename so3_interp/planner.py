@@ -35,9 +35,9 @@ from .rotations.validation import as_float_array, choice, describe, exact, integ
 from .trajectory.rates import candidate_path, candidate_rates
 from .trajectory.spline import RotationSpline
 from .trajectory.through import Through, time_piecewise, time_spline
-from .trajectory.timing import (ANGLE_ACCELERATION, ANGLE_RATE, ANGULAR_ACCELERATION,
-                                ANGULAR_JERK, ANGULAR_VELOCITY, DURATION, MAX_DURATION,
-                                PROFILES, speed_bounds, time_path, Timed)
+from .trajectory.timing import (ANGLE_ACCELERATION, angle_names, ANGLE_RATE,
+                                ANGULAR_ACCELERATION, ANGULAR_JERK, ANGULAR_VELOCITY, DURATION,
+                                MAX_DURATION, PROFILES, speed_bounds, time_path, Timed)
 
 #: Every parameterization of a plan: those compared, and the spline through the waypoints.
 PLAN_PARAMETERIZATIONS = PARAMETERIZATIONS + ('spline',)
@@ -161,7 +161,8 @@ def _not_finite(result: Plan) -> str:
     for name in ('t', 'quaternions', 'positions', 'angles', 'distances', 'tau',
                  'angular_velocity', 'angular_acceleration', 'linear_velocity',
                  'linear_acceleration', 'duration', 's', 'peak_angular_velocity',
-                 'peak_angular_acceleration', 'knots'):
+                 'peak_angular_acceleration', 'peak_angular_jerk', 'peak_angle_rates',
+                 'peak_angle_accelerations', 'knots'):
         value = getattr(result, name)
         if value is not None and not np.all(np.isfinite(value)):
             return name
@@ -257,7 +258,8 @@ def _plan(request: PlanRequest) -> Plan:
                          f' tolerance {tolerance!r}')
     bounds = speed_bounds(candidate.step, angle_rate, angle_acceleration)
     timed = time_path(partial(candidate_rates, comparison, candidate), request.timing,
-                      comparison.t, duration, max_velocity, max_acceleration, max_jerk, *bounds)
+                      comparison.t, duration, max_velocity, max_acceleration, max_jerk, *bounds,
+                      angle_names(angle_rate, angle_acceleration))
     if matrices is not None and request.timing != 'linear':
         # The same path, sampled at s(tau_i) instead of on the thesis's grid t_i.
         angles, matrices = candidate_path(comparison, candidate, timed.s)
@@ -320,9 +322,9 @@ def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, d
         through = time_piecewise(piecewise, knots, request.timing, *limits)
         sampled, distances = piecewise.sample()[1], piecewise.distances()
         if piecewise.sets is not None:  # each angle's rate is its segment's step times s'
-            steps = np.abs(np.stack([line.step for line in piecewise.segments]))[grid.segment]
-            angle_peaks = (np.max(steps * np.abs(through.speed)[:, None], axis=0),
-                           np.max(steps * np.abs(through.acceleration)[:, None], axis=0))
+            steps = np.abs(np.stack([line.step for line in piecewise.segments]))
+            angle_peaks = tuple(np.max(steps * through.segment_peaks[:, k, None], axis=0)
+                                for k in range(2))
     if through.duration > MAX_DURATION:  # each segment within it, their sum not
         raise ValueError(f'max_angular_velocity {limits[0]!r} and max_angular_acceleration'
                          f' {limits[1]!r} need {through.duration:.6g} s through the waypoints,'

@@ -23,7 +23,8 @@ from so3_interp.trajectory.timing import PROFILES
 NUMERIC_FIELDS = ('t', 'quaternions', 'positions', 'angles', 'distances', 'tau',
                   'angular_velocity', 'angular_acceleration', 'linear_velocity',
                   'linear_acceleration', 'duration', 's', 'peak_angular_velocity',
-                  'peak_angular_acceleration', 'knots')
+                  'peak_angular_acceleration', 'peak_angular_jerk', 'peak_angle_rates',
+                  'peak_angle_accelerations', 'knots')
 
 extreme_floats = st.sampled_from([0.0, -0.0, 1e-320, 5e-324, 1e-300, 1e-12, 1e-9, 1e-6, 0.5,
                                   1.0, 2.0, 1e6, 1e12, 1e300, 1.7e308, -1.0, -1e-300, -1e300,

@@ -364,7 +364,7 @@ def _same_file(first: str, second: str) -> bool:
 
 
 def check_distinct(files: Sequence[Tuple[str, Optional[str]]]) -> None:
-    """Refuse, before any work, two (flag, path) outputs that are one file however spelled."""
+    """Refuse, before any work, two (flag, path) files that are one file however spelled."""
     named = [(flag, path) for flag, path in files if path is not None]
     for i, (flag, path) in enumerate(named):
         for other, before in named[:i]:

@@ -80,6 +80,39 @@ def comparison_document(comparison: Comparison, kinds, alternatives: Dict[str, f
     }
 
 
+def durations_document(durations: np.ndarray, timing: str, limits: Dict[str, float]) -> dict:
+    """
+    Return the keys ``compare`` adds for the candidates' durations T (4, 8), in seconds.
+
+    ``limits`` are the limit flags and their values as typed (0: none).
+    """
+    ties = tied_best(durations.ravel())
+    fastest = int(np.argmax(ties))
+    return {
+        'timing': timing,
+        'limits': {flag[2:].replace('-', '_'): value for flag, value in limits.items()},
+        'durations': {t: {c: float(durations[i, j]) for j, c in enumerate(COMBINATIONS)}
+                      for i, t in enumerate(TRANSITIONS)},
+        'fastest': {'transition': TRANSITIONS[fastest // len(COMBINATIONS)],
+                    'combination': COMBINATIONS[fastest % len(COMBINATIONS)],
+                    'duration': float(durations.ravel()[fastest])},
+        'tied_fastest': [label for label, tie in zip(LABELS, ties) if tie],
+    }
+
+
+#: The units of the limits of ``compare``'s durations, in radians, by key.
+LIMIT_UNITS = {'max_angular_velocity': '/s', 'max_angular_acceleration': '/s^2',
+               'max_angular_jerk': '/s^3', 'max_angle_rate': '/s',
+               'max_angle_acceleration': '/s^2'}
+
+
+def limits_text(limits: Dict[str, float], degrees: bool) -> str:
+    """Return the limits set as flags, values and units: ``--max-angle-rate 60 deg/s``."""
+    unit = _unit(degrees)
+    return ', '.join(f"--{key.replace('_', '-')} {value:g} {unit}{LIMIT_UNITS[key]}"
+                     for key, value in limits.items() if value > 0)
+
+
 def _aligned(rows: List[List[str]]) -> str:
     """Left-align the first column, right-align the others."""
     widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
@@ -93,8 +126,17 @@ def _triple(values) -> str:
     return '(' + ', '.join(f'{v:.4f}' for v in values) + ')'
 
 
+def _table(values: Dict[str, Dict[str, float]], marked: str) -> str:
+    """Return a 4 x 8 table of ``values`` (by transition, then combination), ``marked`` with *."""
+    rows = [[''] + [f'{c} ' for c in COMBINATIONS]]
+    for transition, row in values.items():
+        rows.append([transition] + [f'{v:.4f}' + ('*' if f'{transition} {c}' == marked else ' ')
+                                    for c, v in row.items()])
+    return _aligned(rows).rstrip('\n')
+
+
 def comparison_text(document: dict) -> str:
-    """Return the human report of ``compare``: ends, flags and the 4 x 8 table."""
+    """Return the human report of ``compare``: ends, flags, the 4 x 8 table and any durations."""
     unit = _unit(document['degrees'])
     out = [f"{document['sequence']} Euler angles (intrinsic), norm {document['norm']},"
            f" N = {document['samples']} samples; angles in"
@@ -117,17 +159,27 @@ def comparison_text(document: dict) -> str:
     best = f"{document['best']['transition']} {document['best']['combination']}"
     out.append('')
     out.append('Total distance D = sum of d(t_i), as thesis Table 5.1; * marks the best')
-    rows = [[''] + [f'{c} ' for c in COMBINATIONS]]
-    for transition, row in document['table'].items():
-        rows.append([transition] + [f'{v:.4f}' + ('*' if f'{transition} {c}' == best else ' ')
-                                    for c, v in row.items()])
-    out.append(_aligned(rows).rstrip('\n'))
+    out.append(_table(document['table'], best))
     others = [label for label in document['tied_best'] if label != best]
     out.append('')
     out.append(f"best: {best}, D = {document['best']['total']:.4f}"
                + (f" (tied with {', '.join(others)})" if others else ''))
     out.append('other parameterizations: ' + ', '.join(
         f'{name} D = {total:.4f}' for name, total in document['alternatives'].items()))
+    if 'durations' in document:
+        fastest = f"{document['fastest']['transition']} {document['fastest']['combination']}"
+        out.append('')
+        out.append(f"Duration T (s) under {document['timing']} with"
+                   f" {limits_text(document['limits'], document['degrees'])};"
+                   ' * marks the fastest')
+        out.append(_table(document['durations'], fastest))
+        others = [label for label in document['tied_fastest'] if label != fastest]
+        out.append('')
+        mark = document['best']
+        out.append(f"fastest: {fastest}, T = {document['fastest']['duration']:.4f} s"
+                   + (f" (tied with {', '.join(others)})" if others else '')
+                   + f'; the best by D, {best}, T ='
+                   f" {document['durations'][mark['transition']][mark['combination']]:.4f} s")
     return '\n'.join(out) + '\n'
 
 
@@ -152,6 +204,16 @@ def path_rows(result: Plan, degrees: bool) -> List[dict]:
                                                    result.distances, result.tau))]
 
 
+def _peaks(result: Plan, degrees: bool) -> dict:
+    """Return the peak jerk and each Euler angle's peak rate and acceleration (else None)."""
+    def angles(values) -> Optional[list]:
+        return None if values is None else _angles(values, degrees).tolist()
+
+    return {'peak_angular_jerk': float(_angles(result.peak_angular_jerk, degrees)),
+            'peak_angle_rates': angles(result.peak_angle_rates),
+            'peak_angle_accelerations': angles(result.peak_angle_accelerations)}
+
+
 def path_document(result: Plan, candidate: Candidate, degrees: bool) -> dict:
     """Return the JSON object of ``path``; ``candidate`` is the one ``result`` samples."""
     comparison = result.comparison
@@ -164,7 +226,7 @@ def path_document(result: Plan, candidate: Candidate, degrees: bool) -> dict:
             'peak_angular_velocity': float(_angles(result.peak_angular_velocity, degrees)),
             'peak_angular_acceleration': float(_angles(result.peak_angular_acceleration,
                                                        degrees)),
-            'rows': path_rows(result, degrees)}
+            **_peaks(result, degrees), 'rows': path_rows(result, degrees)}
 
 
 def path_csv(result: Plan, degrees: bool) -> str:
@@ -242,6 +304,7 @@ def _through_summary(result: Plan, degrees: bool) -> dict:
         'peak_angular_velocity': _report_float(report, 'peak_angular_velocity', degrees),
         'peak_angular_acceleration': _report_float(report, 'peak_angular_acceleration',
                                                    degrees),
+        **_peaks(result, degrees),
         'largest_angular_velocity_jump': _report_float(report,
                                                        'largest_angular_velocity_jump',
                                                        degrees),
@@ -270,11 +333,18 @@ def through_document(result: Plan, degrees: bool) -> dict:
 
 
 def through_comparison_document(results: Dict[str, Plan], sequence: str, norm: str,
-                                samples: int, timing: str, degrees: bool) -> dict:
-    """Return the JSON object of ``compare`` through waypoints: one entry per plan."""
+                                samples: int, timing: str, degrees: bool,
+                                limits: Optional[Dict[str, float]] = None) -> dict:
+    """
+    Return the JSON object of ``compare`` through waypoints: one entry per plan.
+
+    ``limits`` are the limit flags and their values as typed (0: none).
+    """
     summaries = {name: _through_summary(result, degrees) for name, result in results.items()}
+    limits = {flag[2:].replace('-', '_'): value for flag, value in (limits or {}).items()}
     return {'sequence': sequence, 'norm': norm, 'samples': samples, 'degrees': degrees,
-            'timing': timing, 'waypoints': int(dict(results[sequence].report)['waypoints']),
+            'timing': timing, 'limits': limits,
+            'waypoints': int(dict(results[sequence].report)['waypoints']),
             'knots': results['geodesic'].knots.tolist(),
             'parameterizations': summaries}
 
@@ -287,6 +357,20 @@ THROUGH_COLUMNS = (('D', 'total'), ('max dev', 'max_angle_deviation'),
                    ('omega jump', 'largest_angular_velocity_jump'))
 
 
+def _spline_note(document: dict) -> str:
+    """Say where the rows are timed otherwise than the header says: the spline, no angles."""
+    limits = document['limits']
+    notes = []
+    if document['parameterizations']['spline']['timing'] != document['timing']:
+        notes.append('the spline: linear'
+                     + (', without the jerk limit' if limits.get('max_angular_jerk') else ''))
+    joints = [f"--{key.replace('_', '-')}" for key in ('max_angle_rate', 'max_angle_acceleration')
+              if limits.get(key)]
+    if joints:
+        notes.append(f"{' and '.join(joints)} on the Euler rows only")
+    return f" ({'; '.join(notes)})" if notes else ''
+
+
 def through_comparison_text(document: dict) -> str:
     """Return the human report of ``compare`` through waypoints."""
     unit = _unit(document['degrees'])
@@ -296,7 +380,7 @@ def through_comparison_text(document: dict) -> str:
     out = [f'Through {count} orientations (start, {count - 2} waypoints, goal): each'
            f" parameterization's best path, norm {document['norm']},"
            f" N = {document['samples']} samples, timing {document['timing']}"
-           + ('' if document['timing'] == 'linear' else ' (the spline: linear)')
+           + _spline_note(document)
            + f"; angles in {'degrees' if document['degrees'] else 'radians'}",
            "the geodesic's knot times (s): " + ' '.join(f'{t:.4g}' for t in document['knots']),
            f'D = sum of d(t_i) from the piecewise geodesic; max dev, length in {unit};'

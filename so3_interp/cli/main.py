@@ -2,7 +2,8 @@
 The so3-interp command line: the thesis experiment, sampled paths, a random-pair study.
 
 ``so3-interp compare`` prints the 4 x 8 table of thesis Table 5.1 for two boundary
-orientations, ``so3-interp path`` the samples of one candidate path, ``so3-interp study``
+orientations (with --timing and a limit, each candidate's least duration T beside it),
+``so3-interp path`` the samples of one candidate path, ``so3-interp study``
 the best candidate's distance over random pairs for every parameterization.  ``compare``
 and ``path`` also go through waypoints (--via, --via-quat, --waypoints, --times).  All the math
 is the core's; this module parses, calls and prints.  No ROS is imported on this path.
@@ -10,11 +11,13 @@ Bad arguments give one line on stderr and exit code 2.
 """
 
 import argparse
+from functools import partial
 import math
 import os
+import re
 import sys
 import time
-from typing import Any, Callable, List, NamedTuple, Optional, TextIO
+from typing import Any, Callable, Dict, List, NamedTuple, Optional, TextIO
 
 import numpy as np
 
@@ -23,7 +26,7 @@ from .args import (add_boundaries, add_waypoints, boundary, check_distinct, chec
                    euler, euler_sequence, knot_times, Parser, read_waypoints, shown,
                    unit_quaternion, write_files)
 from .. import study
-from ..comparison.candidates import compare, MAX_SAMPLES
+from ..comparison.candidates import compare, Comparison, MAX_SAMPLES
 from ..comparison.near_lock import check_lock_tolerance, LOCK_TOLERANCE, MAX_LOCK_TOLERANCE
 from ..paths.lines import COMBINATIONS, TRANSITIONS
 from ..paths.metrics import NORMS
@@ -31,18 +34,27 @@ from ..planner import Plan, plan, PLAN_PARAMETERIZATIONS, PlanRequest
 from ..rotations.quaternions import quaternion_from_matrix
 from ..rotations.sequences import SEQUENCES
 from ..rotations.validation import integer, Number
-from ..trajectory.timing import (ACCEL_FRACTION, ANGULAR_ACCELERATION, ANGULAR_VELOCITY,
-                                 DURATION, MAX_DURATION, PROFILES)
+from ..trajectory.rates import candidate_rates
+from ..trajectory.timing import (ACCEL_FRACTION, ANGLE_ACCELERATION, ANGLE_RATE,
+                                 ANGULAR_ACCELERATION, ANGULAR_JERK, ANGULAR_VELOCITY, DURATION,
+                                 MAX_DURATION, MIN_DURATION, PROFILES, speed_bounds, time_path)
 
 PROG = 'so3-interp'
 DEGREES_HELP = ('Euler angles given and all angles printed are in degrees (default: radians);'
                 " distances d and totals D stay in the norm's units")
 PATH_DEGREES_HELP = (DEGREES_HELP + '; rates are then in deg/s and deg/s^2, the limits'
-                     ' --max-angular-velocity and --max-angular-acceleration too')
+                     ' (--max-angular-velocity, --max-angular-acceleration, --max-angular-jerk,'
+                     ' --max-angle-rate, --max-angle-acceleration) in deg/s, deg/s^2, deg/s^3 too')
+COMPARE_DEGREES_HELP = (DEGREES_HELP + '; rates and the limits are then in deg/s, deg/s^2 and'
+                        ' deg/s^3')
 TIMING_HELP = ('the motion along the path in time s(tau): linear (uniform, the default), cubic'
                ' (at rest at both ends), quintic (minimum jerk), trapezoidal (accelerate,'
-               f' cruise, decelerate; {round(100 * ACCEL_FRACTION)} percent of the duration each'
-               ' way)')
+               ' cruise, decelerate: with both --max-angular-velocity and'
+               ' --max-angular-acceleration the exact bang-coast-bang of those limits, its'
+               f' phases taken from both, else {round(100 * ACCEL_FRACTION)} percent of the'
+               ' duration each way), optimal (as fast as the limits allow, from rest to rest,'
+               ' whatever --duration; needs --max-angular-acceleration or, on an Euler path,'
+               ' --max-angle-acceleration)')
 NORM_HELP = ("matrix norm of d(t_i) = ||R(t_i) - R_geo(t_i)||: 1 (max column sum, the thesis's"
              ' choice), 2, inf, fro, or angle (geodesic angle, radians); default 1')
 
@@ -199,31 +211,90 @@ def _duration(args: argparse.Namespace, times) -> float:
     return DURATION.check(args.duration, '--duration')
 
 
-def _timing(args: argparse.Namespace, timing: str, spline: bool) -> List[float]:
-    """Return the two rate limits in radians, checked against --timing."""
-    limits = [_limit(args, '--max-angular-velocity', ANGULAR_VELOCITY),
-              _limit(args, '--max-angular-acceleration', ANGULAR_ACCELERATION)]
-    if timing == 'linear' and limits[1] > 0 and not spline:
+class Limits(NamedTuple):
+    """The limits of a timed path, in radians (rad/s, rad/s^2, rad/s^3); 0: none."""
+
+    velocity: float = 0.0
+    acceleration: float = 0.0
+    jerk: float = 0.0
+    angle_rate: float = 0.0  # each Euler angle's
+    angle_acceleration: float = 0.0
+
+    def any_set(self) -> bool:
+        """Return True if any limit is set."""
+        return any(value > 0 for value in self)
+
+
+#: The flags of the limits, in the order of :class:`Limits`, and the rule of each number.
+LIMIT_FLAGS = (('--max-angular-velocity', ANGULAR_VELOCITY),
+               ('--max-angular-acceleration', ANGULAR_ACCELERATION),
+               ('--max-angular-jerk', ANGULAR_JERK), ('--max-angle-rate', ANGLE_RATE),
+               ('--max-angle-acceleration', ANGLE_ACCELERATION))
+
+
+def _timing(args: argparse.Namespace, timing: str, spline: bool) -> Limits:
+    """Return the limits in radians, each checked, and against --timing."""
+    limits = Limits(*(_limit(args, flag, rule) for flag, rule in LIMIT_FLAGS))
+    if timing == 'linear' and limits.acceleration > 0 and not spline:
         raise ValueError(f'--max-angular-acceleration {args.max_angular_acceleration:g} needs'
-                         ' --timing cubic, quintic or trapezoidal: linear steps its velocity'
-                         ' at both ends')
+                         ' --timing cubic, quintic, trapezoidal or optimal: linear steps its'
+                         ' velocity at both ends')
     return limits
 
 
 def _request(args: argparse.Namespace, matrices, times, parameterization: str, samples: int,
-             duration: float, limits, tolerance: float, **options) -> PlanRequest:
+             duration: float, limits: Limits, tolerance: float, **options) -> PlanRequest:
     """Return the planner's request through ``matrices`` (K, 3, 3)."""
     quaternions = [quaternion_from_matrix(m) for m in matrices]
     return PlanRequest(
         start=quaternions[0], goal=quaternions[-1], parameterization=parameterization,
-        samples=samples, norm=args.norm, duration=duration, max_angular_velocity=limits[0],
-        max_angular_acceleration=limits[1], lock_tolerance=tolerance,
+        samples=samples, norm=args.norm, duration=duration,
+        max_angular_velocity=limits.velocity, max_angular_acceleration=limits.acceleration,
+        max_angular_jerk=limits.jerk, max_angle_rate=limits.angle_rate,
+        max_angle_acceleration=limits.angle_acceleration, lock_tolerance=tolerance,
         waypoints=quaternions[1:-1], times=() if times is None else times, **options)
 
 
-#: The planner's names of the numbers it may refuse that come from a flag, and the flags.
-PLANNED_FLAGS = {'duration': '--duration', 'max_angular_velocity': '--max-angular-velocity',
-                 'max_angular_acceleration': '--max-angular-acceleration'}
+#: The planner's names of the numbers it may refuse that come from a flag, and the flags;
+#: also its words for the joint limits in some of its reasons.
+PLANNED_FLAGS = {'max_angular_velocity': '--max-angular-velocity',
+                 'max_angular_acceleration': '--max-angular-acceleration',
+                 'max_angular_jerk': '--max-angular-jerk', 'max_angle_rate': '--max-angle-rate',
+                 'max_angle_acceleration': '--max-angle-acceleration',
+                 'an angle rate limit': '--max-angle-rate',
+                 'an angle acceleration limit': '--max-angle-acceleration'}
+#: A number as the planner writes one (repr or :g).
+PLANNED_NUMBER = r'[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?'
+PLANNED_NAME = re.compile(r'(?<![\w-])(?P<name>' + '|'.join(map(re.escape, PLANNED_FLAGS))
+                          + rf')(?![\w-])(?: (?P<value>{PLANNED_NUMBER})(?![\w.]))?')
+PLANNED_CHOICE = re.compile(r'(?<![\w-])(?P<name>timing|parameterization)'
+                            r' (?P<value>' + '|'.join(PROFILES + PLAN_PARAMETERIZATIONS)
+                            + r')(?![\w-])')
+
+
+def _reworded(args: argparse.Namespace, reason: str) -> str:
+    """
+    Return the planner's ``reason`` in the command line's words: its flags, values as typed.
+
+    The planner names its fields (``max_angle_rate 1.0471975511965976``, in rad/s with
+    --degrees too) and the choices (``timing optimal``); the user typed
+    ``--max-angle-rate 60`` and ``--timing optimal``.
+    """
+    def flag(match) -> str:
+        name = PLANNED_FLAGS[match.group('name')]
+        typed = getattr(args, _dest(name), None)
+        if match.group('value') is None and not match.group('name').startswith('an '):
+            return name  # a field spoken of, not its value: ``needs max_x > 0``
+        return f'{name} {0.0 if typed is None else typed:g}'
+
+    text = PLANNED_NAME.sub(flag, reason)
+    text = PLANNED_CHOICE.sub(lambda m: f"--{m.group('name')} {m.group('value')}", text)
+    # 'duration' is a word of the reasons too ('needs a duration of'): only as their first.
+    words = text.split(' ', 2)
+    if len(words) == 3 and words[0] == 'duration' and re.fullmatch(PLANNED_NUMBER, words[1]):
+        text = f'--duration {args.duration:g} {words[2]}' if args.duration is not None else \
+            text
+    return text
 
 
 def _planned(args: argparse.Namespace, request: PlanRequest) -> Plan:
@@ -231,46 +302,52 @@ def _planned(args: argparse.Namespace, request: PlanRequest) -> Plan:
     result = plan(request)
     if result.ok:
         return result
-    # The planner's reason begins with its own name of the argument and the value it got
-    # (in rad/s with --degrees too, such as a limit that needs more than a day): say the
-    # flag and the value as typed instead.
-    name, value, rest = (result.message.split(' ', 2) + ['', ''])[:3]
-    flag = PLANNED_FLAGS.get(name)
-    typed = None if flag is None else getattr(args, _dest(flag))
-    try:
-        float(value)
-    except ValueError:
-        typed = None  # a reason of another form, such as 'duration must be ...'
-    if typed is None:
-        raise ValueError(result.message)
-    raise ValueError(f'{flag} {typed:g} {rest}')
+    raise ValueError(_reworded(args, result.message))
 
 
 #: The rows of ``compare`` through waypoints, in this order.
 THROUGH_ROWS = SEQUENCES + ('geodesic', 'rotation_vector', 'quaternion', 'spline')
-#: The options of ``compare`` that time a path, which only a path through waypoints has.
-COMPARE_TIMING = ('--timing', '--duration', '--max-angular-velocity',
-                  '--max-angular-acceleration')
+#: The rows of ``compare`` through waypoints that have no Euler angles.
+ANGLELESS_ROWS = THROUGH_ROWS[len(SEQUENCES):]
 COMPARE_WHY = 'name their sequence with --sequence'
+
+
+def _typed_limits(args: argparse.Namespace) -> Dict[str, float]:
+    """Return each limit flag and its value as typed (deg with --degrees), 0 for none."""
+    return {flag: float(getattr(args, _dest(flag)) or 0.0) for flag, _ in LIMIT_FLAGS}
 
 
 def run_compare_through(args: argparse.Namespace, samples: int, matrices, times,
                         warnings: List[str]) -> Output:
-    """Plan every parameterization through K >= 3 orientations; their table or JSON."""
+    """
+    Plan every parameterization through K >= 3 orientations; their table or JSON.
+
+    The joint limits hold for the Euler rows, the others having no angles; the spline is
+    timed linear (stretched as a whole by a limit, without the jerk limit), or optimal.
+    """
     timing = 'linear' if args.timing is None else args.timing
     limits = _timing(args, timing, spline=False)
+    if timing == 'optimal' and limits.acceleration == 0 and limits.angle_acceleration > 0:
+        raise ValueError(f'--timing optimal with --max-angle-acceleration'
+                         f' {args.max_angle_acceleration:g} alone is not for compare through'
+                         f' waypoints: its rows {", ".join(ANGLELESS_ROWS)} have no angles, so'
+                         ' they need --max-angular-acceleration too')
     duration = _duration(args, times)
     _prepare_plot(args)
     tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
     results = {}
     for name in THROUGH_ROWS:
-        # The spline keeps its knot times: linear, stretched as a whole by a limit.
+        row_timing, row_limits = timing, limits
+        if name not in SEQUENCES:
+            row_limits = row_limits._replace(angle_rate=0.0, angle_acceleration=0.0)
+        if name == 'spline' and timing != 'optimal':
+            row_timing, row_limits = 'linear', row_limits._replace(jerk=0.0)
         results[name] = _planned(args, _request(
-            args, matrices, times, name, samples, duration, limits, tolerance,
-            timing='linear' if name == 'spline' else timing, transition='best',
-            combination='best'))
+            args, matrices, times, name, samples, duration, row_limits, tolerance,
+            timing=row_timing, transition='best', combination='best'))
     document = formats.through_comparison_document(results, args.sequence, args.norm,
-                                                   samples, timing, args.degrees)
+                                                   samples, timing, args.degrees,
+                                                   _typed_limits(args))
     figure = None if args.plot is None else plots.through_figure(
         {f'{args.sequence} best piecewise': results[args.sequence],
          'geodesic': results['geodesic'], 'spline': results['spline']},
@@ -279,26 +356,83 @@ def run_compare_through(args: argparse.Namespace, samples: int, matrices, times,
     return Output(text, figure, warnings)
 
 
+LIMITS_NAMED = ', '.join(flag for flag, _ in LIMIT_FLAGS[:-1]) + f' or {LIMIT_FLAGS[-1][0]}'
+
+
+def _table_timing(args: argparse.Namespace) -> Optional[Limits]:
+    """
+    Return the limits of the durations table between two orientations, or None for none.
+
+    The durations need --timing and at least one limit: each is the least T of a candidate
+    under them.  --duration, which would only raise that least, is refused.
+    """
+    if args.duration is not None:
+        raise ValueError(f'--duration {args.duration:g} is not for the table between two'
+                         " orientations: its durations T are each candidate's least under"
+                         ' --timing and the limits, and the thesis table has no time;'
+                         ' --duration is for compare through waypoints (3 or more'
+                         ' orientations: --via, --via-quat, or a --waypoints file of 3 or more'
+                         ' rows)')
+    given = [flag for flag, _ in LIMIT_FLAGS if getattr(args, _dest(flag)) is not None]
+    if given and args.timing is None:
+        flag = given[0]
+        raise ValueError(f'{flag} {getattr(args, _dest(flag)):g} needs --timing between two'
+                         " orientations: the table's durations T are those of a timing"
+                         f' ({", ".join(PROFILES)}) under the limits')
+    if args.timing is None:
+        return None
+    limits = _timing(args, args.timing, spline=False)
+    if not limits.any_set():
+        raise ValueError(f'--timing {args.timing} between two orientations needs a limit'
+                         f" ({LIMITS_NAMED}, > 0): the table then gives each candidate's"
+                         ' least duration T under them, and without a limit a duration means'
+                         ' nothing (any T will do)')
+    return limits
+
+
+def candidate_durations(args: argparse.Namespace, comparison: Comparison,
+                        limits: Limits) -> np.ndarray:
+    """
+    Return the least duration T (s) of each of the 32 candidates (4, 8) under the limits.
+
+    Each is the candidate's path timed by --timing (as the planner times it, at the least
+    duration it accepts); the joint limits bound its angles through its steps.  A candidate
+    that does not move takes 0 s.
+    """
+    durations = []
+    for candidate in comparison.candidates:
+        if not np.any(candidate.step):
+            durations.append(0.0)
+            continue
+        bounds = speed_bounds(candidate.step, limits.angle_rate, limits.angle_acceleration)
+        try:
+            timed = time_path(partial(candidate_rates, comparison, candidate), args.timing,
+                              comparison.t, MIN_DURATION, limits.velocity,
+                              limits.acceleration, limits.jerk, *bounds)
+        except ValueError as error:
+            # A limit that needs too long says so of this path: name the candidate.
+            reason = _reworded(args, str(error)).replace(
+                'for this path', f'for candidate {candidate.label}')
+            raise ValueError(reason) from None
+        durations.append(timed.duration)
+    return np.reshape(durations, comparison.table.shape)
+
+
 def run_compare(args: argparse.Namespace) -> Output:
     """
     Compare all 32 candidates of --sequence between two orientations, or go through more.
 
     Two orientations are the thesis experiment however they are given (--start and --goal,
     with or without two --times, or a --waypoints file of two rows): its table is on the
-    grid t_i and has no time, so knot times are only checked and the timing options refused.
+    grid t_i and has no time, so knot times are only checked.  With --timing and a limit
+    each candidate's least duration T under them joins the table.
     """
     samples = _samples(args)
     warnings = []
     matrices, kinds, times = _orientations(args, args.sequence, COMPARE_WHY, warnings)
     if len(matrices) > 2:
         return run_compare_through(args, samples, matrices, times, warnings)
-    for flag in COMPARE_TIMING:
-        value = getattr(args, _dest(flag))
-        if value is not None:
-            raise ValueError(f'{flag} is for compare through waypoints only (3 or more'
-                             ' orientations: --via, --via-quat, or a --waypoints file of 3 or'
-                             ' more rows); the table between two orientations has no time,'
-                             f' got {flag} {value if isinstance(value, str) else f"{value:g}"}')
+    limits = _table_timing(args)
     _prepare_plot(args)
     tolerance = check_lock_tolerance(args.lock_tolerance, '--lock-tolerance')
     start, goal = matrices
@@ -307,6 +441,9 @@ def run_compare(args: argparse.Namespace) -> Output:
     alternatives = {name: compare(start, goal, name, samples, args.norm).best.total
                     for name in ('rotation_vector', 'quaternion')}
     document = formats.comparison_document(comparison, kinds, alternatives, args.degrees)
+    if limits is not None:
+        document.update(formats.durations_document(
+            candidate_durations(args, comparison, limits), args.timing, _typed_limits(args)))
     figure = None if args.plot is None else plots.comparison_figure(comparison)
     text = formats.to_json(document) if args.json else formats.comparison_text(document)
     return Output(text, figure, warnings)
@@ -323,10 +460,10 @@ def run_path(args: argparse.Namespace) -> Output:
                                  f' sequences only, not --parameterization'
                                  f' {args.parameterization}')
     spline = args.parameterization == 'spline'
-    if spline and args.timing != 'linear':
+    if spline and args.timing not in ('linear', 'optimal'):
         raise ValueError(f'--timing {args.timing} is not for --parameterization spline: it'
                          ' keeps its knot times (linear), stretched as a whole where a limit'
-                         ' needs it')
+                         ' needs it, or moves along as fast as the limits allow (optimal)')
     limits = _timing(args, args.timing, spline)
     why = (f'say in which sequence with --sequence (one of {", ".join(SEQUENCES)});'
            f' --parameterization {args.parameterization} has none of its own')
@@ -395,21 +532,37 @@ def _lock_tolerance(parser: argparse.ArgumentParser) -> None:
 
 def _timing_options(parser: argparse.ArgumentParser, compare: bool) -> None:
     only = ' (through 3 or more orientations only)' if compare else ''
+    table = (" (between two orientations, with --timing: each candidate's least duration T"
+             ' joins the table)') if compare else ''
     parser.add_argument('--timing', choices=PROFILES, default=None if compare else 'linear',
-                        help=TIMING_HELP + only)
+                        help=TIMING_HELP + (' (between two orientations, with a limit: each'
+                                            " candidate's least duration T under it)"
+                                            if compare else ''))
     parser.add_argument('--duration', type=float, default=None, metavar='T',
                         help='seconds from the first to the last sample,'
                         f' {DURATION.low:g} to {DURATION.high:g};'
                         ' with a limit, the least (the path takes longer where a limit needs'
                         f' it, up to {MAX_DURATION:g} s); not with --times; default 1{only}')
-    parser.add_argument('--max-angular-velocity', type=float, default=None if compare else 0.0,
+    default = None if compare else 0.0
+    parser.add_argument('--max-angular-velocity', type=float, default=default,
                         metavar='W', help='largest |omega| of the timed path,'
-                        f' {ANGULAR_VELOCITY.words()} (deg/s with --degrees); default 0{only}')
-    parser.add_argument('--max-angular-acceleration', type=float,
-                        default=None if compare else 0.0, metavar='A',
+                        f' {ANGULAR_VELOCITY.words()} (deg/s with --degrees); default 0{table}')
+    parser.add_argument('--max-angular-acceleration', type=float, default=default, metavar='A',
                         help='largest |alpha| of the timed path,'
                         f' {ANGULAR_ACCELERATION.words()} (deg/s^2 with --degrees); not with'
-                        f' --timing linear (but for the spline); default 0{only}')
+                        f' --timing linear (but for the spline); default 0{table}')
+    parser.add_argument('--max-angular-jerk', type=float, default=default, metavar='J',
+                        help='largest |d alpha / dtau| of the timed path,'
+                        f' {ANGULAR_JERK.words()} (deg/s^3 with --degrees); --timing quintic or'
+                        f' optimal only; default 0{table}')
+    parser.add_argument('--max-angle-rate', type=float, default=default, metavar='R',
+                        help="largest |rate| of each Euler angle (a gimbal's joint limit),"
+                        f' {ANGLE_RATE.words()} (deg/s with --degrees); Euler sequences only;'
+                        f' default 0{table}')
+    parser.add_argument('--max-angle-acceleration', type=float, default=default, metavar='A',
+                        help='largest |acceleration| of each Euler angle,'
+                        f' {ANGLE_ACCELERATION.words()} (deg/s^2 with --degrees); Euler'
+                        f' sequences only, not with --timing linear; default 0{table}')
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -427,7 +580,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help='the Euler sequence compared, and that of Euler-angle boundaries')
     add_boundaries(sub, 'of --sequence', required=False)
     add_waypoints(sub, 'of --sequence')
-    sub.add_argument('--degrees', action='store_true', help=DEGREES_HELP)
+    sub.add_argument('--degrees', action='store_true', help=COMPARE_DEGREES_HELP)
     sub.add_argument('--json', action='store_true', help='print one JSON object')
     _lock_tolerance(sub)
     _timing_options(sub, compare=True)
@@ -444,7 +597,7 @@ def build_parser() -> argparse.ArgumentParser:
         ' its knot time, and t = tau / T.')
     sub.add_argument('--parameterization', required=True, choices=PLAN_PARAMETERIZATIONS,
                      help='an Euler sequence, geodesic, rotation_vector, quaternion or spline'
-                     ' (through waypoints: the C2 spline, linear timing only)')
+                     ' (through waypoints: the C2 spline, timing linear or optimal)')
     sub.add_argument('--combination', choices=COMBINATIONS + ('best',), default='best',
                      help='short/long way of each angle (Euler only); default best')
     sub.add_argument('--transition', choices=TRANSITIONS + ('best',), default='best',
@@ -488,7 +641,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         args = build_parser().parse_args(argv)
         check_output(args.output, '--output')
-        check_distinct([('--plot', args.plot), ('--output', args.output)])
+        # An output over the --waypoints file would destroy the input it was made from.
+        check_distinct([('--waypoints', getattr(args, 'waypoints', None)), ('--plot', args.plot),
+                        ('--output', args.output)])
         output = args.run(args)
         files = []
         if output.figure is not None:

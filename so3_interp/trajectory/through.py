@@ -25,8 +25,8 @@ import numpy as np
 from .optimal import Limits, optimal_law, SPLINE_GRID
 from .rates import candidate_path, candidate_rates
 from .spline import RotationSpline
-from .timing import (COARSE_GRID, LOCAL_GRID, shortest_duration, speed_bounds, time_law,
-                     time_path)
+from .timing import (angle_names, COARSE_GRID, LOCAL_GRID, shortest_duration, speed_bounds,
+                     time_law, time_path)
 from ..comparison.piecewise import Piecewise
 from ..paths.geodesic import sample_times
 from ..rotations.validation import exact
@@ -49,6 +49,9 @@ class Through:
     peak_angular_velocity: float  # rad/s, over every segment's samples and search points
     peak_angular_acceleration: float  # rad/s^2, likewise; a jump's step is not in it
     peak_angular_jerk: float = 0.0  # rad/s^3, where a jerk limit is set (else 0)
+    # Each segment's largest ds/dtau and abs(d^2 s / dtau^2) (K - 1, 2), over its samples and
+    # search points; None for the spline, whose s is no line's.
+    segment_peaks: Optional[np.ndarray] = None
 
     @property
     def duration(self) -> float:
@@ -73,7 +76,8 @@ def time_piecewise(piecewise: Piecewise, knots, timing: str, max_angular_velocit
         timed = time_path(partial(candidate_rates, comparison, line), timing,
                           sample_times(int(n) + 1), float(share), max_angular_velocity,
                           max_angular_acceleration, max_angular_jerk,
-                          *speed_bounds(line.step, max_angle_rate, max_angle_acceleration))
+                          *speed_bounds(line.step, max_angle_rate, max_angle_acceleration),
+                          angle_names(max_angle_rate, max_angle_acceleration))
         angles, matrices = candidate_path(comparison, line, timed.s)
         parts.append((timed, angles, matrices, ends[-1]))
         ends.append(ends[-1] + timed.duration)
@@ -97,7 +101,9 @@ def time_piecewise(piecewise: Piecewise, knots, timing: str, max_angular_velocit
         jumps=jumps,
         peak_angular_velocity=max(timed.peak_angular_velocity for timed, *_ in parts),
         peak_angular_acceleration=max(timed.peak_angular_acceleration for timed, *_ in parts),
-        peak_angular_jerk=max(timed.peak_angular_jerk for timed, *_ in parts))
+        peak_angular_jerk=max(timed.peak_angular_jerk for timed, *_ in parts),
+        segment_peaks=np.array([(timed.peak_speed, timed.peak_speed_rate)
+                                for timed, *_ in parts]))
 
 
 def time_spline(spline: RotationSpline, tau, max_angular_velocity: float = 0.0,

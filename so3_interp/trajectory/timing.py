@@ -25,6 +25,8 @@ from .optimal import JERK_STEP, Law, Limits, motion, optimal_law, seven_phase, s
 from ..rotations.validation import choice, Number
 
 PROFILES = ('linear', 'cubic', 'quintic', 'trapezoidal', 'optimal')
+#: How a refusal speaks of the bounds on s' and s'' when the caller names them no better.
+SPEED_NAMES = ('an angle rate limit', 'an angle acceleration limit')
 #: The profiles whose jerk is bounded, so that a jerk limit can hold.
 JERK_PROFILES = ('quintic', 'optimal')
 #: The trapezoid's acceleration (and deceleration) phase, a fraction of T: thirds, so its
@@ -142,15 +144,17 @@ def shortest_duration(peak_velocity: float, peak_acceleration: float, duration: 
 def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
               max_angular_velocity: float = 0.0, max_angular_acceleration: float = 0.0,
               max_angular_jerk: float = 0.0, max_speed: float = math.inf,
-              max_speed_rate: float = math.inf) -> Timed:
+              max_speed_rate: float = math.inf,
+              speed_names: Tuple[str, str] = SPEED_NAMES) -> Timed:
     """
     Time a path whose rates in s are ``rates(s)`` under profile ``name``, sampled at t_i T.
 
     ``t`` are the normalized sample times (N,) in [0, 1]; T is ``duration``, or longer where
     a limit (rad/s, rad/s^2, rad/s^3; 0: none) needs it; ``max_speed`` and
     ``max_speed_rate`` bound ds/dtau and |d^2 s / dtau^2| (an Euler path's joint limits, over
-    its steps).  ``optimal`` is the fastest motion within the limits, whatever
-    ``duration``; ``trapezoidal`` with both rate limits takes its phases from them.  An
+    its steps; ``speed_names`` are how a refusal speaks of those two).  ``optimal`` is the
+    fastest motion within the limits, whatever ``duration``; ``trapezoidal`` with both rate
+    limits takes its phases from them.  An
     acceleration limit with ``linear``, or a jerk limit with a profile whose jerk is
     unbounded, is a ValueError.
     """
@@ -159,7 +163,7 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
                     max_speed, max_speed_rate)
     if name == 'linear' and (max_angular_acceleration > 0 or max_speed_rate < math.inf):
         what = (f'max_angular_acceleration {max_angular_acceleration!r}'
-                if max_angular_acceleration > 0 else 'an angle acceleration limit')
+                if max_angular_acceleration > 0 else speed_names[1])
         raise ValueError(f'{what} needs a timing that starts and stops at rest (cubic, quintic,'
                          ' trapezoidal or optimal): linear steps its velocity at both ends')
     if max_angular_jerk > 0 and name not in JERK_PROFILES:
@@ -194,9 +198,10 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
                               max_angular_velocity, max_angular_acceleration)
     peak_speed, peak_rate = float(np.max(np.abs(speed))), float(np.max(np.abs(acceleration)))
     jerk = _unit_jerk(rates, u) if max_angular_jerk > 0 else 0.0
-    total = _at_least(total, (('max_angular_jerk', max_angular_jerk, (jerk, 3)),
-                              ('an angle rate limit', max_speed, (peak_speed, 1)),
-                              ('an angle acceleration limit', max_speed_rate, (peak_rate, 2))))
+    total = _at_least(total, ((f'max_angular_jerk {max_angular_jerk!r}', max_angular_jerk,
+                               (jerk, 3)),
+                              (speed_names[0], max_speed, (peak_speed, 1)),
+                              (speed_names[1], max_speed_rate, (peak_rate, 2))))
     # T scales the rates at T = 1; the peaks are taken after scaling, as the samples are.
     omega = omega / total
     alpha = alpha / total**2
@@ -204,6 +209,12 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
                  omega[:n], alpha[:n], total, float(np.max(np.linalg.norm(omega, axis=-1))),
                  float(np.max(np.linalg.norm(alpha, axis=-1))), jerk / total**3,
                  peak_speed / total, peak_rate / total**2)
+
+
+def angle_names(max_angle_rate: float, max_angle_acceleration: float) -> Tuple[str, str]:
+    """Return how a refusal names the joint limits: their fields and values."""
+    return (f'max_angle_rate {max_angle_rate!r}',
+            f'max_angle_acceleration {max_angle_acceleration!r}')
 
 
 def speed_bounds(step: Optional[np.ndarray], max_angle_rate: float,
@@ -222,13 +233,13 @@ def speed_bounds(step: Optional[np.ndarray], max_angle_rate: float,
 
 
 def _at_least(total: float, needs) -> float:
-    """Raise T to what each further limit needs, (peak at T = 1, power) each; 0/inf: none."""
+    """Raise T to what each further limit needs: (its words, the limit, (peak at T = 1, power))."""
     for name, limit, (peak, power) in needs:
         if 0 < limit < math.inf:
             total = max(total, (peak / limit) ** (1.0 / power))
             if total > MAX_DURATION:
-                raise ValueError(f'{name} {limit!r} needs a duration of {total:.6g} s for this'
-                                 f' path, more than {MAX_DURATION:g} s: raise the limit')
+                raise ValueError(f'{name} needs a duration of {total:.6g} s for this path,'
+                                 f' more than {MAX_DURATION:g} s: raise the limit')
     return total
 
 

@@ -96,18 +96,41 @@ def test_compare_with_two_times_is_the_table_of_its_ends(capsys):
     assert '--times must be at least 1e-09 s apart' in err and '1e-300' in err
 
 
-@pytest.mark.parametrize('flag, value', (('--timing', 'cubic'), ('--duration', '2'),
-                                         ('--max-angular-velocity', '30'),
-                                         ('--max-angular-acceleration', '30')))
+@pytest.mark.parametrize('flags, reason', (
+    (('--timing', 'cubic'), '--timing cubic between two orientations needs a limit'),
+    (('--duration', '2'), '--duration 2 is not for the table between two orientations'),
+    (('--timing', 'cubic', '--max-angular-velocity', '30', '--duration', '2'),
+     '--duration 2 is not for the table between two orientations'),
+    (('--max-angular-velocity', '30'),
+     '--max-angular-velocity 30 needs --timing between two orientations'),
+    (('--max-angular-acceleration', '30'),
+     '--max-angular-acceleration 30 needs --timing between two orientations')))
 @pytest.mark.parametrize('name', ('euler.csv', 'timed.csv', 'euler.json'))
-def test_compare_between_two_orientations_refuses_the_timing_options(capsys, tmp_path, flag,
-                                                                     value, name):
+def test_compare_between_two_orientations_refuses_time_without_a_limit(capsys, tmp_path, flags,
+                                                                       reason, name):
+    # The table between two orientations has no time of its own: --timing adds each
+    # candidate's least duration under a limit, so a timing without a limit, a limit without
+    # a timing, and --duration (which the least duration replaces) are refused.
     file = write(tmp_path / name, TWO_ROWS[name][0])
     for argv in (('--waypoints', file, '--degrees'), ENDS, (*ENDS, '--times', '0', '2')):
-        err = refused(capsys, 'compare', '--sequence', 'ZYZ', *argv, flag, value)
-        assert f'{flag} is for compare through waypoints only (3 or more orientations' in err
-        assert f'got {flag} {value}' in err
+        err = refused(capsys, 'compare', '--sequence', 'ZYZ', *argv, *flags)
+        assert reason in err, err
     assert sorted(p.name for p in tmp_path.iterdir()) == [name]
+
+
+@pytest.mark.parametrize('name', ('euler.csv', 'timed.csv', 'euler.json'))
+def test_compare_between_two_orientations_times_the_candidates_with_a_limit(capsys, tmp_path,
+                                                                            name):
+    # However the two orientations are given, --timing with a limit is the same table with
+    # each candidate's duration T beside it; the knot times change nothing.
+    file = write(tmp_path / name, TWO_ROWS[name][0])
+    flags = ('--samples', '9', '--timing', 'cubic', '--max-angular-velocity', '30')
+    outputs = [ok(capsys, 'compare', '--sequence', 'ZYZ', *argv, *flags)
+               for argv in (('--waypoints', file, '--degrees'), ENDS,
+                            (*ENDS, '--times', '0', '2'))]
+    assert outputs[0] == outputs[1] == outputs[2]
+    assert 'Duration T (s) under cubic with --max-angular-velocity 30 deg/s' in outputs[0]
+    assert outputs[0].startswith(ok(capsys, *THESIS_COMPARE))
 
 
 def test_compare_through_three_orientations_still_takes_the_timing_options(capsys):
@@ -345,6 +368,17 @@ def test_plot_and_output_on_one_file_are_refused(capsys, tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ['hard.txt', 'kept.txt', 'link.txt',
                                                           'sub']
     assert (tmp_path / 'kept.txt').read_text() == 'kept\n'
+
+
+@pytest.mark.parametrize('flag', ('-o', '--plot'))
+def test_an_output_over_the_waypoints_file_is_refused(capsys, tmp_path, monkeypatch, flag):
+    monkeypatch.chdir(tmp_path)
+    text = 'x,y,z,w\n0,0,0,1\n0,0,1,1\n0,1,0,1\n'
+    (tmp_path / 'w.csv').write_text(text)
+    err = refused(capsys, 'path', '--parameterization', 'geodesic', '--waypoints', 'w.csv',
+                  flag, './w.csv')
+    assert "--waypoints 'w.csv' and" in err and 'are the same file' in err
+    assert (tmp_path / 'w.csv').read_text() == text
 
 
 @pytest.mark.parametrize('suffix, signature', (('.png', PNG_SIGNATURE), ('.PNG', PNG_SIGNATURE),

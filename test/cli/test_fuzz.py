@@ -12,14 +12,17 @@ here (small --samples, few pairs) so that this file runs in about a minute.
 
 import contextlib
 import io
+import json
 import math
 import os
 from pathlib import Path
 import tempfile
+from typing import Optional
 import warnings
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
+import numpy as np
 from scipy.spatial.transform import Rotation
 
 from so3_interp.cli import main as cli
@@ -198,13 +201,23 @@ def through_options(draw, file) -> list:
         groups.append([flag, *draw(values(3) if flag == '--via' else values(4, -1.0, 1.0))])
         count += 1
     groups.append(draw(option('--times', times(count), 6)))
-    groups.append(draw(option('--timing', mostly(st.sampled_from(PROFILES), odd), 4)))
+    timing = draw(option('--timing', mostly(st.sampled_from(PROFILES), odd), 3))
+    groups.append(timing)
+    # The accelerations need a timing at rest at both ends (optimal needs one): drawn more
+    # often with such a timing, so that its runs reach the work.
+    rest = 2 if timing and timing[1] in PROFILES[1:] else 8
     groups.append(draw(option('--duration', mostly(st.floats(1e-3, 10.0).map(repr), number,
                                                    3), 6)))
     groups.append(draw(option('--max-angular-velocity',
                               mostly(st.floats(0.0, 500.0).map(repr), number, 3), 5)))
     groups.append(draw(option('--max-angular-acceleration',
-                              mostly(st.floats(0.0, 500.0).map(repr), number, 3), 8)))
+                              mostly(st.floats(0.0, 500.0).map(repr), number, 3), rest)))
+    groups.append(draw(option('--max-angular-jerk',
+                              mostly(st.floats(0.0, 5000.0).map(repr), number, 3), 8)))
+    groups.append(draw(option('--max-angle-rate',
+                              mostly(st.floats(0.0, 500.0).map(repr), number, 3), 6)))
+    groups.append(draw(option('--max-angle-acceleration',
+                              mostly(st.floats(0.0, 500.0).map(repr), number, 3), rest)))
     groups.append(draw(option('--lock-tolerance', mostly(st.sampled_from(['0', '1e-3']),
                                                          number, 3), 6)))
     groups.append(draw(mostly(st.just(['--degrees']), st.just([]), 2)))
@@ -249,11 +262,12 @@ def snapshot(directory: Path) -> dict:
             for p in sorted(directory.rglob('*')) if p.is_file()}
 
 
-def check(argv: list, file) -> str:
+def check(argv: list, file, printed: Optional[list] = None) -> str:
     """
     Run ``argv`` in a fresh directory holding ``file``; check the promises.
 
-    Return '' for a run that succeeded, else the flag (or first word) its error names.
+    Return '' for a run that succeeded, else the flag (or first word) its error names; the
+    text on stdout joins ``printed``, if given.
     """
     with tempfile.TemporaryDirectory() as name:
         directory = Path(name)
@@ -266,6 +280,8 @@ def check(argv: list, file) -> str:
             with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
                 code = cli.main(argv)
         out, err = out.getvalue(), err.getvalue()
+        if printed is not None:
+            printed.append(out)
         after = snapshot(directory)
         assert code in (0, 2), (code, err)
         assert [str(w.message) for w in caught] == [], argv
@@ -292,7 +308,10 @@ def check(argv: list, file) -> str:
         if '--plot' in written:
             assert after[written['--plot']].startswith(
                 SIGNATURES[os.path.splitext(written['--plot'])[1]])
-        assert {k: v for k, v in after.items() if k not in written.values()} == before
+        # Every other file is as it was; a file an output names (the waypoints file too) is
+        # the output's.
+        assert {k: v for k, v in after.items() if k not in written.values()} == \
+            {k: v for k, v in before.items() if k not in written.values()}
         return ''
 
 
@@ -320,7 +339,10 @@ COMMANDS = [['compare', '--sequence', 'ZYZ'], ['compare', '--sequence', 'XYZ', '
             ['path', '--parameterization', 'ZYZ'],
             ['path', '--parameterization', 'spline', '--sequence', 'ZXZ', '--format', 'json']]
 EXTRA = [['--degrees'], ['--timing', 'quintic'], ['--duration', '2'], ['--times', '0', '1'],
-         ['--max-angular-velocity', '1e-300'], ['--max-angular-velocity', '50']]
+         ['--max-angular-velocity', '1e-300'], ['--max-angular-velocity', '50'],
+         ['--timing', 'optimal', '--max-angular-acceleration', '90'],
+         ['--max-angular-jerk', '700'], ['--max-angle-rate', '30'],
+         ['--max-angle-acceleration', '60']]
 
 
 def test_random_waypoint_files_exit_0_or_2_with_one_line():
@@ -336,3 +358,85 @@ def test_random_waypoint_files_exit_0_or_2_with_one_line():
 
     run()
     assert outcomes.count('') >= 20 and len(outcomes) - outcomes.count('') >= 20
+
+
+#: The limits, and the keys of the JSON of path that must hold them, in the same units.
+LIMIT_PEAKS = (('--max-angular-velocity', 'peak_angular_velocity'),
+               ('--max-angular-acceleration', 'peak_angular_acceleration'),
+               ('--max-angular-jerk', 'peak_angular_jerk'),
+               ('--max-angle-rate', 'peak_angle_rates'),
+               ('--max-angle-acceleration', 'peak_angle_accelerations'))
+#: The words of the timing (issue 23) whose runs must both succeed and fail.
+TIMING_WORDS = ('optimal', '--max-angular-jerk', '--max-angle-rate', '--max-angle-acceleration')
+limit = mostly(st.one_of(st.sampled_from(['0', '30', '90', '180', '720']),
+                         st.floats(0.05, 2000.0).map(repr)), number, 10)
+
+
+@st.composite
+def timed_command_lines(draw) -> list:
+    """Draw a path or compare with real ends, a --timing and limits, mostly sensible."""
+    kind = draw(st.sampled_from(['path', 'path', 'compare', 'compare through']))
+    sequence = draw(st.sampled_from(SEQUENCES))
+    angles = st.lists(st.floats(-180.0, 180.0).map(repr), min_size=3, max_size=3)
+    argv = ['--start', *draw(angles), '--goal', *draw(angles), '--degrees']
+    waypoints = draw(st.integers(1, 2)) if kind == 'compare through' else \
+        draw(st.sampled_from([0, 0, 1]))
+    for _ in range(waypoints):
+        argv += ['--via', *draw(angles)]
+    argv += ['--samples', '12', '--timing', draw(st.sampled_from(PROFILES + ('optimal',) * 3))]
+    for flag, _ in LIMIT_PEAKS:
+        argv += draw(option(flag, limit, 2))
+    if kind == 'path':
+        name = draw(st.sampled_from((sequence,) * 4 + PARAMETERIZATIONS[len(SEQUENCES):]
+                                    + ('spline',)))
+        return ['path', '--parameterization', name, '--sequence', sequence, '--format',
+                'json', *argv]
+    return ['compare', '--sequence', sequence, '--json', *argv]
+
+
+def _value(argv: list, flag: str) -> float:
+    """Return the value of ``flag`` in ``argv``, 0 if it is not there."""
+    return float(argv[argv.index(flag) + 1]) if flag in argv else 0.0
+
+
+def _within(summary: dict, argv: list, euler: bool) -> None:
+    """Check that each peak of a path's JSON holds its limit of ``argv`` (1e-9 relative)."""
+    for flag, key in LIMIT_PEAKS:
+        bound = _value(argv, flag)
+        if bound > 0 and (euler or 'angle_' not in key):
+            assert max(np.atleast_1d(summary[key])) <= bound * (1 + 1e-9), (key, argv)
+
+
+def test_random_timings_and_limits_hold_the_limits():
+    # The timing flags of issue 23, with real ends: exit 0 or 2 as every run, and a served
+    # path within every limit given, a table of durations finite with its fastest marked.
+    outcomes = []
+
+    @settings(max_examples=100)
+    @given(argv=timed_command_lines())
+    def run(argv):
+        printed = []
+        reason = check(argv, ('unused.txt', b'', 0), printed)
+        outcomes.append((argv, reason))
+        if reason:
+            return
+        document = json.loads(printed[0])
+        if argv[0] == 'path':
+            _within(document, argv, argv[2] in SEQUENCES)
+        elif 'parameterizations' in document:
+            for name, row in document['parameterizations'].items():
+                if name != 'spline' or document['timing'] == 'optimal':
+                    _within(row, argv, name in SEQUENCES)
+        else:
+            durations = np.array([list(row.values()) for row in document['durations'].values()])
+            assert np.all(np.isfinite(durations)) and np.all(durations >= 0)
+            # The fastest is the first in table order of those tied with the least.
+            least = np.min(durations)
+            assert least <= document['fastest']['duration'] <= least + 1e-9 * max(1.0, least)
+            fastest = f"{document['fastest']['transition']} {document['fastest']['combination']}"
+            assert document['tied_fastest'][0] == fastest
+
+    run()
+    for word in TIMING_WORDS:
+        reasons = [reason for argv, reason in outcomes if word in argv]
+        assert reasons.count('') >= 5 and len(reasons) - reasons.count('') >= 5, word

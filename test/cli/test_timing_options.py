@@ -66,7 +66,7 @@ def test_timed_json_reports_duration_and_peaks(capsys):
     (('--max-angular-acceleration', 'inf', '--timing', 'cubic'),
      '--max-angular-acceleration must be a finite number >= 0'),
     (('--max-angular-acceleration', '1'), '--max-angular-acceleration 1 needs --timing cubic,'
-                                          ' quintic or trapezoidal'),
+                                          ' quintic, trapezoidal or optimal'),
 ])
 def test_bad_timing_arguments_exit_2_with_one_line(capsys, args, message):
     code, out, err = main(capsys, *THESIS_PATH, *args)

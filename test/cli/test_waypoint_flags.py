@@ -312,7 +312,7 @@ BAD = [
     (['path', '--parameterization', 'ZYZ', '--via', '1', '2', '3', '--goal', '1', '2', '3'],
      'one of the arguments --start --start-quat --start-matrix is required'),
     (['compare', '--sequence', 'ZYZ', *ENDS, '--duration', '2'],
-     '--duration is for compare through waypoints only'),
+     '--duration 2 is not for the table between two orientations'),
     (['compare', '--sequence', 'ZYZ', *ENDS, *VIA, '--duration', '0'],
      '--duration must be a finite number of seconds > 0, got 0'),
     (['compare', '--sequence', 'ZYZ', *ENDS, *VIA, '--max-angular-acceleration', '10'],
