@@ -307,8 +307,9 @@ def time_law(rates: Rates, law: Law, t: np.ndarray, duration: float, limits: Lim
             acceleration = np.concatenate([acceleration, side])
     factor = stretch(speed, acceleration, omega, alpha, jerk, limits)
     factor = factor if fit or factor > 1.0 else 1.0
-    factor = max(factor, duration / law.duration)
     total = law.duration * factor
+    if total < duration:  # exactly the duration asked for, not a rounding step below it
+        total, factor = duration, duration / law.duration
     if total > MAX_DURATION:
         named = [f'{name} {value!r}' for name, value in (
             ('max_angular_velocity', limits.velocity),

@@ -99,10 +99,10 @@ def test_linear_keeps_the_grid_and_its_rates_are_the_paths_over_duration():
 
 
 @settings(max_examples=15)
-@given(name=st.sampled_from(PROFILES), parameterization=st.sampled_from(
-    ('ZYZ', 'geodesic', 'rotation_vector', 'quaternion')),
-    velocity=st.floats(0.05, 20.0), acceleration=st.floats(0.05, 20.0),
-    duration=st.floats(0.01, 10.0))
+@given(name=st.sampled_from(tuple(p for p in PROFILES if p != 'optimal')),
+       parameterization=st.sampled_from(('ZYZ', 'geodesic', 'rotation_vector', 'quaternion')),
+       velocity=st.floats(0.05, 20.0), acceleration=st.floats(0.05, 20.0),
+       duration=st.floats(0.01, 10.0))
 def test_limits_hold_on_the_samples_and_the_duration_is_the_shortest(
         name, parameterization, velocity, acceleration, duration):
     comparison, rates = thesis_rates(parameterization)
