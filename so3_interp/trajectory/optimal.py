@@ -25,9 +25,11 @@ the law by the factor that removes any excess.
 
 A path whose omega_s is constant and alpha_s zero (the geodesic) gets the closed form instead:
 bang-coast-bang, T = theta / w + w / a (or 2 sqrt(theta / a) for a short turn), and with a
-jerk limit the time-optimal seven-phase profile.  A jerk limit on a curved path scales a
-seven-phase profile, of s or of the path's arc length (the faster), uniformly until every
-limit holds on a dense grid: jerk-limited everywhere, optimal only on constant-rate paths.
+jerk limit the time-optimal seven-phase profile.  A jerk limit on a curved path takes the
+fastest of the jerk-free optimal law filtered over a window of A / J or 2 A / J (which on
+the geodesic is the seven-phase law itself) and of seven-phase laws of s and of the path's
+arc length, each scaled uniformly until every limit holds on a dense grid: jerk-limited
+everywhere, optimal only on constant-rate paths.
 """
 
 from dataclasses import dataclass
@@ -282,7 +284,7 @@ def optimal_law(rates: Rates, limits: Limits, nodes: Optional[np.ndarray] = None
                            _bound(limits.acceleration / speed, limits.speed_rate),
                            limits.jerk / speed if limits.jerk > 0 else math.inf)
     if limits.jerk > 0:
-        return _jerk_scaled(rates, limits, omega)
+        return _jerk_scaled(rates, limits, nodes, omega, alpha)
     return reachability(nodes, omega, alpha, limits)
 
 
@@ -377,16 +379,83 @@ def _arc_length(rates: Rates) -> Optional[Tuple[np.ndarray, ...]]:
     return r, s, np.linalg.solve(system, right), total
 
 
-def _jerk_scaled(rates: Rates, limits: Limits, node_omega: np.ndarray) -> Law:
+@dataclass(frozen=True)
+class Filtered:
     """
-    Return a seven-phase law, scaled until every limit holds densely: of s or of arc length.
+    A law's motion averaged over a sliding window of ``width`` seconds: a box filter on s.
 
-    Of s, the path's largest abs(omega_s) stands in for the geodesic's theta; of the arc
-    length, the path's length does, and abs(omega) follows the law exactly.  The faster of
-    the two is taken: the arc length wins on lines, whose speed along s varies, and loses on
-    the spline, whose jerk along its arc length has large steps at the knots.
+    s(tau) is the mean of the inner law's s over [tau - width, tau], so s' is the inner law's
+    change of s over the window divided by its width, s'' the same of s', and s''' of s'':
+    the inner law's steps of s'' become ramps of s'' with a bounded s'''.  On a
+    bang-coast-bang law this is exactly the seven-phase law with jerk a / width.
     """
-    candidates = []
+
+    inner: Law
+    width: float
+    node_rates = None  # found on no grid of s: checked densely
+
+    @property
+    def t(self) -> np.ndarray:
+        """Return the times where s''' steps: the inner law's corners and the same delayed."""
+        return np.unique(np.concatenate([self.inner.t, self.inner.t + self.width]))
+
+    @property
+    def duration(self) -> float:
+        """Return the time from rest at s = 0 to rest at s = 1."""
+        return self.inner.duration + self.width
+
+    def scaled(self, factor: float) -> 'Filtered':
+        """Return the same motion slowed uniformly by ``factor``."""
+        return Filtered(self.inner.scaled(factor), self.width * factor)
+
+    time_at = Law.time_at
+
+    def _inner(self, tau: np.ndarray):
+        """Return the inner law's integral of s, s, s' and s'' at tau, at rest beyond it."""
+        law = self.inner
+        d = np.clip(tau, 0.0, law.duration)
+        piece = np.clip(np.searchsorted(law.t, d, side='right') - 1, 0, law.s.size - 1)
+        lengths = np.diff(law.t)
+        areas = lengths * (law.s + lengths * (law.v / 2 + lengths * (
+            law.a / 6 + lengths * law.jerk / 24)))
+        start = np.concatenate([[0.0], np.cumsum(areas)])[piece]
+        h = d - law.t[piece]
+        s, v, a, j = law.s[piece], law.v[piece], law.a[piece], law.jerk[piece]
+        area = start + h * (s + h * (v / 2 + h * (a / 6 + h * j / 24)))
+        position, speed, acceleration, _ = law(d)
+        inside = (tau >= 0.0) & (tau <= law.duration)
+        beyond = np.maximum(tau - law.duration, 0.0)
+        # Before the law the motion rests at s = 0; after it, at s = 1, whose area grows.
+        return (np.where(tau < 0.0, 0.0, area + beyond), np.where(tau < 0.0, 0.0, position),
+                np.where(inside, speed, 0.0), np.where(inside, acceleration, 0.0))
+
+    def __call__(self, tau: np.ndarray) -> Tuple[np.ndarray, ...]:
+        """Return s and its first three derivatives at times tau, differences over the window."""
+        now, then = self._inner(tau), self._inner(tau - self.width)
+        s, speed, acceleration, third = ((a - b) / self.width for a, b in zip(now, then))
+        end = tau >= self.duration
+        return (np.where(end, 1.0, np.clip(s, 0.0, 1.0)), np.where(end, 0.0, speed),
+                acceleration, third)
+
+
+def _jerk_scaled(rates: Rates, limits: Limits, nodes: np.ndarray, node_omega: np.ndarray,
+                 node_alpha: np.ndarray) -> Law:
+    """
+    Return the fastest of a few jerk-limited laws, each scaled until every limit holds.
+
+    Two seven-phase laws: of s, the path's largest abs(omega_s) standing in for the
+    geodesic's theta, and of the arc length, the path's length doing so (abs(omega) then
+    follows the law exactly).  And the jerk-free optimal law filtered over a window of
+    A / J or 2 A / J (a start from rest, a reversal of alpha: :class:`Filtered`), which
+    follows the path's own limits where the seven phases cannot.
+    """
+    free = reachability(nodes, node_omega, node_alpha, Limits(
+        limits.velocity, limits.acceleration, 0.0, limits.speed, limits.speed_rate))
+    reach = limits.acceleration if limits.acceleration > 0 else math.inf
+    laws = [Filtered(free, k * reach / limits.jerk) for k in (1.0, 2.0)
+            if reach < math.inf]
+    candidates = [law.scaled(stretch(*motion(rates, law, np.linspace(
+        0.0, law.duration, CHECK_GRID), jerk=True)[1:], limits)) for law in laws]
     arc = _arc_length(rates)
     for speed, warp in ((float(np.max(np.linalg.norm(node_omega, axis=-1))), None),
                         (None if arc is None else arc[3], arc)):

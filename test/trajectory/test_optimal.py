@@ -18,7 +18,7 @@ from so3_interp.comparison.candidates import compare
 from so3_interp.planner import plan, PlanRequest
 from so3_interp.rotations.euler import euler_to_matrix
 from so3_interp.rotations.quaternions import quaternion_from_matrix
-from so3_interp.trajectory.optimal import seven_phase
+from so3_interp.trajectory.optimal import Filtered, seven_phase
 from so3_interp.trajectory.rates import candidate_rates
 from so3_interp.trajectory.timing import time_path
 
@@ -95,6 +95,19 @@ def test_the_seven_phases_match_ruckig(theta, velocity, acceleration, jerk):
     positions = [trajectory.at_time(t)[0][0] for t in tau[::50] * trajectory.duration
                  / law.duration]
     np.testing.assert_allclose(s[::50] * theta, positions, atol=1e-6 * theta)
+
+
+@pytest.mark.parametrize('theta, velocity, acceleration, jerk', [
+    (1.8373, W, A, J), (3.0, 1.0, 0.5, 100.0), (0.5, 0.4, 1.0, 20.0)])
+def test_a_filtered_bang_coast_bang_is_the_seven_phase_law(theta, velocity, acceleration, jerk):
+    # Where the acceleration limit is reached, a box filter A / J wide over the jerk-free law
+    # is the time-optimal jerk-limited one: the closed form checks the filter.
+    filtered = Filtered(seven_phase(theta, velocity, acceleration), acceleration / jerk)
+    law = seven_phase(theta, velocity, acceleration, jerk)
+    assert filtered.duration == pytest.approx(law.duration, rel=1e-12)
+    tau = np.linspace(0.0, law.duration, 777)
+    for ours, theirs in zip(filtered(tau), law(tau)):
+        np.testing.assert_allclose(ours, theirs, atol=1e-9 * max(1.0, np.max(np.abs(theirs))))
 
 
 def test_the_geodesic_with_a_jerk_limit_is_seven_phase():
@@ -195,7 +208,7 @@ def test_a_jerk_limit_holds_on_curved_paths(parameterization):
     jerk = np.linalg.norm(np.diff(result.angular_acceleration, axis=0), axis=-1) / dt
     assert np.max(jerk) <= J * (1 + 1e-3)  # differences of the analytic alpha
     free = optimal(parameterization, samples=2001, waypoints=vias)
-    assert free.duration < result.duration <= 1.25 * free.duration
+    assert free.duration < result.duration <= 1.2 * free.duration
 
 
 @pytest.mark.parametrize('parameterization', ('ZYZ', 'quaternion', 'spline'))
