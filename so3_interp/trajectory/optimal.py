@@ -26,9 +26,9 @@ the law by the factor that removes any excess.
 A path whose omega_s is constant and alpha_s zero (the geodesic) gets the closed form instead:
 bang-coast-bang, T = theta / w + w / a (or 2 sqrt(theta / a) for a short turn), and with a
 jerk limit the time-optimal seven-phase profile.  A jerk limit on a curved path takes the
-fastest of the jerk-free optimal law filtered over a window of A / J or 2 A / J (which on
-the geodesic is the seven-phase law itself) and of seven-phase laws of s and of the path's
-arc length, each scaled uniformly until every limit holds on a dense grid: jerk-limited
+fastest of the jerk-free optimal law (also with s' capped where alpha_s turns fast)
+filtered over a window of A / J or 2 A / J (which on the geodesic is the seven-phase law
+itself) and of seven-phase laws of s and of the path's arc length, each scaled uniformly until every limit holds on a dense grid: jerk-limited
 everywhere, optimal only on constant-rate paths.
 """
 
@@ -169,19 +169,21 @@ def _pieces(phases) -> Law:
 
 
 def reachability(nodes: np.ndarray, node_omega: np.ndarray, node_alpha: np.ndarray,
-                 limits: Limits) -> Law:
+                 limits: Limits, speed_cap: Optional[np.ndarray] = None) -> Law:
     """
     Return the time-optimal law on the grid ``nodes`` of s with these rates at its nodes.
 
     ``nodes`` (M + 1,) increase from 0 to 1; ``node_omega`` and ``node_alpha`` (M + 1, 3) are
     omega_s and alpha_s there; ``limits.acceleration`` or ``limits.speed_rate`` must bound
-    the acceleration.
+    the acceleration.  ``speed_cap`` (M + 1,), if given, caps s' at each node besides.
     """
     m = len(nodes) - 1
     step = 2.0 * np.diff(nodes)  # x moves by 2 u ds: twice each interval
     b2 = np.einsum('ij,ij->i', node_omega, node_omega)
     # The velocity limit and the joint rate limit cap x at every node.
     cap = np.full(m + 1, limits.speed**2)
+    if speed_cap is not None:
+        cap = np.minimum(cap, speed_cap**2)
     if limits.velocity > 0:
         with np.errstate(divide='ignore'):
             cap = np.minimum(cap, limits.velocity**2 / b2)
@@ -445,14 +447,23 @@ def _jerk_scaled(rates: Rates, limits: Limits, nodes: np.ndarray, node_omega: np
 
     Two seven-phase laws: of s, the path's largest abs(omega_s) standing in for the
     geodesic's theta, and of the arc length, the path's length doing so (abs(omega) then
-    follows the law exactly).  And the jerk-free optimal law filtered over a window of
-    A / J or 2 A / J (a start from rest, a reversal of alpha: :class:`Filtered`), which
-    follows the path's own limits where the seven phases cannot.
+    follows the law exactly).  And the jerk-free optimal law, as it is and with s' capped
+    where alpha_s turns fast, filtered over a window of A / J or 2 A / J (a start from rest,
+    a reversal of alpha: :class:`Filtered`), which follow the path's own limits where the
+    seven phases cannot.
     """
-    free = reachability(nodes, node_omega, node_alpha, Limits(
-        limits.velocity, limits.acceleration, 0.0, limits.speed, limits.speed_rate))
+    unlimited = Limits(limits.velocity, limits.acceleration, 0.0, limits.speed,
+                       limits.speed_rate)
+    # Where the path's alpha_s turns fast, the jerk d alpha_s / ds s'^3 alone would use the
+    # budget at the optimal law's speed: a second law keeps that term to half the limit.
+    low, high = np.maximum(nodes - JERK_STEP, 0.0), np.minimum(nodes + JERK_STEP, 1.0)
+    turn = np.linalg.norm(rates(high)[1] - rates(low)[1], axis=-1) / (high - low)
+    with np.errstate(divide='ignore'):
+        cap = np.cbrt(0.5 * limits.jerk / turn)
+    frees = [reachability(nodes, node_omega, node_alpha, unlimited, speed) for speed in
+             (None, cap)]
     reach = limits.acceleration if limits.acceleration > 0 else math.inf
-    laws = [Filtered(free, k * reach / limits.jerk) for k in (1.0, 2.0)
+    laws = [Filtered(free, k * reach / limits.jerk) for k in (1.0, 2.0) for free in frees
             if reach < math.inf]
     candidates = [law.scaled(stretch(*motion(rates, law, np.linspace(
         0.0, law.duration, CHECK_GRID), jerk=True)[1:], limits)) for law in laws]
