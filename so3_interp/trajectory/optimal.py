@@ -28,8 +28,9 @@ bang-coast-bang, T = theta / w + w / a (or 2 sqrt(theta / a) for a short turn), 
 jerk limit the time-optimal seven-phase profile.  A jerk limit on a curved path takes the
 fastest of the jerk-free optimal law (also with s' capped where alpha_s turns fast)
 filtered over a window of A / J or 2 A / J (which on the geodesic is the seven-phase law
-itself) and of seven-phase laws of s and of the path's arc length, each scaled uniformly until every limit holds on a dense grid: jerk-limited
-everywhere, optimal only on constant-rate paths.
+itself) and of seven-phase laws of s and of the path's arc length, each scaled uniformly
+until every limit holds on a dense grid: jerk-limited everywhere, optimal only on
+constant-rate paths.
 """
 
 from dataclasses import dataclass
