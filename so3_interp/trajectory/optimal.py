@@ -457,8 +457,7 @@ def _jerk_scaled(rates: Rates, limits: Limits, nodes: np.ndarray, node_omega: np
                        limits.speed_rate)
     # Where the path's alpha_s turns fast, the jerk d alpha_s / ds s'^3 alone would use the
     # budget at the optimal law's speed: a second law keeps that term to half the limit.
-    low, high = np.maximum(nodes - JERK_STEP, 0.0), np.minimum(nodes + JERK_STEP, 1.0)
-    turn = np.linalg.norm(rates(high)[1] - rates(low)[1], axis=-1) / (high - low)
+    turn = np.linalg.norm(alpha_rate(rates, nodes), axis=-1)
     with np.errstate(divide='ignore'):
         cap = np.cbrt(0.5 * limits.jerk / turn)
     frees = [reachability(nodes, node_omega, node_alpha, unlimited, speed) for speed in
@@ -496,11 +495,26 @@ def motion(rates: Rates, law: Law, tau: np.ndarray, jerk: bool = False):
     alpha = alpha_s * (speed * speed)[:, None] + omega_s * acceleration[:, None]
     if not jerk:
         return s, speed, acceleration, omega, alpha, None
+    return (s, speed, acceleration, omega, alpha,
+            angular_jerk(rates, s, speed, acceleration, third, omega_s, alpha_s))
+
+
+def alpha_rate(rates: Rates, s: np.ndarray) -> np.ndarray:
+    """Return d alpha_s / ds (N, 3) at s (N,): a central difference JERK_STEP wide."""
     low, high = np.maximum(s - JERK_STEP, 0.0), np.minimum(s + JERK_STEP, 1.0)
-    change = (rates(high)[1] - rates(low)[1]) / (high - low)[:, None]
-    rate = (change * (speed**3)[:, None] + 3 * alpha_s * (speed * acceleration)[:, None]
-            + omega_s * third[:, None])
-    return s, speed, acceleration, omega, alpha, rate
+    return (rates(high)[1] - rates(low)[1]) / (high - low)[:, None]
+
+
+def angular_jerk(rates: Rates, s: np.ndarray, speed: np.ndarray, acceleration: np.ndarray,
+                 third: np.ndarray, omega_s: np.ndarray, alpha_s: np.ndarray) -> np.ndarray:
+    """
+    Return d alpha / d tau (N, 3) of a motion along the path, by the chain rule.
+
+    From the motion's first three derivatives of s and the path's rates at s:
+    (d alpha_s / ds) s'^3 + 3 alpha_s s' s'' + omega_s times the third derivative.
+    """
+    return (alpha_rate(rates, s) * (speed**3)[:, None]
+            + 3 * alpha_s * (speed * acceleration)[:, None] + omega_s * third[:, None])
 
 
 def stretch(speed: np.ndarray, acceleration: np.ndarray, omega: np.ndarray, alpha: np.ndarray,

@@ -21,7 +21,7 @@ from typing import Callable, Optional, Tuple
 
 import numpy as np
 
-from .optimal import JERK_STEP, Law, Limits, motion, optimal_law, seven_phase, stretch
+from .optimal import angular_jerk, Law, Limits, motion, optimal_law, seven_phase, stretch
 from ..rotations.validation import choice, Number
 
 PROFILES = ('linear', 'cubic', 'quintic', 'trapezoidal', 'optimal')
@@ -58,7 +58,7 @@ ANGULAR_JERK = Number(MIN_RATE, MAX_RATE**1.5, 'rad/s^3', off=True)
 ANGLE_RATE = Number(MIN_RATE, MAX_RATE, 'rad/s', off=True)
 ANGLE_ACCELERATION = Number(MIN_RATE, MAX_RATE, 'rad/s^2', off=True)
 #: Points, uniform in time, on which a law's limits are checked besides its samples and
-#: corners (:func:`_time_law`).
+#: corners (:func:`time_law`).
 LAW_CHECK = 1025
 
 Rates = Callable[[np.ndarray], Tuple[np.ndarray, np.ndarray]]
@@ -247,11 +247,7 @@ def _unit_jerk(rates: Rates, u: np.ndarray) -> float:
     """Return the peak |d alpha / d tau| of the quintic at T = 1 over u (chain rule)."""
     s, speed, acceleration = profile('quintic', u)
     third = 60 + u * (360 * u - 360)
-    omega_s, alpha_s = rates(s)
-    low, high = np.maximum(s - JERK_STEP, 0.0), np.minimum(s + JERK_STEP, 1.0)
-    change = (rates(high)[1] - rates(low)[1]) / (high - low)[:, None]
-    jerk = (change * (speed**3)[:, None] + 3 * alpha_s * (speed * acceleration)[:, None]
-            + omega_s * third[:, None])
+    jerk = angular_jerk(rates, s, speed, acceleration, third, *rates(s))
     return float(np.max(np.linalg.norm(jerk, axis=-1)))
 
 
