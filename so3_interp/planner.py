@@ -23,7 +23,7 @@ import numpy as np
 from .comparison.candidates import compare_rotations, Comparison, MAX_SAMPLES, PARAMETERIZATIONS
 from .comparison.near_lock import check_lock_tolerance, LOCK_TOLERANCE
 from .comparison.piecewise import best_piecewise, Piecewise
-from .paths.geodesic import geodesic_quaternions, sample_times
+from .paths.geodesic import geodesic_path, geodesic_quaternions, sample_times
 from .paths.lines import COMBINATIONS, TRANSITIONS
 from .paths.metrics import distance, NORMS, path_length
 from .paths.waypoints import knot_times, piecewise_geodesic, sample_grid, segment_samples
@@ -32,12 +32,13 @@ from .rotations.quaternions import (canonical_quaternion, matrix_from_quaternion
                                     same_hemisphere, UNIT_TOL)
 from .rotations.sequences import SEQUENCES
 from .rotations.validation import as_float_array, choice, describe, exact, integer, Number
+from .trajectory.online import check_moving_start, moving_start, START_SLACK
 from .trajectory.rates import candidate_path, candidate_rates
 from .trajectory.spline import RotationSpline
 from .trajectory.through import Through, time_piecewise, time_spline
 from .trajectory.timing import (ANGLE_ACCELERATION, angle_names, ANGLE_RATE,
                                 ANGULAR_ACCELERATION, ANGULAR_JERK, ANGULAR_VELOCITY, DURATION,
-                                MAX_DURATION, PROFILES, speed_bounds, time_path, Timed)
+                                MAX_DURATION, MAX_RATE, PROFILES, speed_bounds, time_path, Timed)
 
 #: Every parameterization of a plan: those compared, and the spline through the waypoints.
 PLAN_PARAMETERIZATIONS = PARAMETERIZATIONS + ('spline',)
@@ -80,6 +81,10 @@ class PlanRequest:
     # Positions (m) of the waypoints, one per waypoint; empty or None: on the line from
     # start to goal, by knot time.
     waypoint_positions: Optional[Sequence[Sequence[float]]] = ()
+    # The motion at the start (rad/s, rad/s^2, fixed frame); not zero only with timing
+    # optimal on the geodesic or the spline (so3_interp.trajectory.online).
+    start_angular_velocity: Sequence[float] = (0.0, 0.0, 0.0)
+    start_angular_acceleration: Sequence[float] = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -187,6 +192,18 @@ def _position(value, name: str) -> np.ndarray:
     return position
 
 
+def _start_rate(value, name: str, limit_name: str, limit: float) -> np.ndarray:
+    """Return a start rate (3,): finite, and within its limit (``limit_name``) if one is set."""
+    rate = exact(value, name, (3,))
+    norm = math.hypot(*rate)
+    bound = limit if limit > 0 else MAX_RATE
+    # A state read off a plan at its limit may exceed it by rounding.
+    if norm > bound * (1.0 + START_SLACK):
+        within = f'{limit_name} {limit!r}' if limit > 0 else f'{MAX_RATE:g}'
+        raise ValueError(f'{name} {describe(rate)} has norm {norm:.6g}, more than {within}')
+    return rate
+
+
 def _plan(request: PlanRequest) -> Plan:
     choice(request.parameterization, 'parameterization', PLAN_PARAMETERIZATIONS)
     choice(request.combination, 'combination', COMBINATIONS + ('best',))
@@ -209,6 +226,14 @@ def _plan(request: PlanRequest) -> Plan:
             raise ValueError(f'{name} {value!r} is for the angles of an Euler sequence:'
                              f' parameterization {request.parameterization} has none')
     lock_tolerance = check_lock_tolerance(request.lock_tolerance)
+    start_rates = (_start_rate(request.start_angular_velocity, 'start_angular_velocity',
+                               'max_angular_velocity', max_velocity),
+                   _start_rate(request.start_angular_acceleration, 'start_angular_acceleration',
+                               'max_angular_acceleration', max_acceleration))
+    moving = bool(np.any(start_rates[0]) or np.any(start_rates[1]))
+    if moving:
+        check_moving_start(request.parameterization, request.timing, *start_rates,
+                           max_acceleration)
     waypoints = _sequence(request.waypoints, 'waypoints')
     times = _sequence(request.times, 'times')
     waypoint_positions = _sequence(request.waypoint_positions, 'waypoint_positions')
@@ -236,6 +261,9 @@ def _plan(request: PlanRequest) -> Plan:
         for k, row in enumerate(middle):
             _position(row, f'waypoint_positions[{k}]')
     limits = (max_velocity, max_acceleration, max_jerk, angle_rate, angle_acceleration)
+    if moving and not (len(waypoints) or len(times) or request.parameterization == 'spline'):
+        return _plan_moving(request, quats, positions, samples, tolerance, limits[:3],
+                            start_rates, warnings)
     if len(waypoints) or len(times) or request.parameterization == 'spline':
         return _plan_through(request, quats, positions, samples, duration, tolerance, limits,
                              lock_tolerance, warnings, times, waypoint_positions)
@@ -277,6 +305,60 @@ def _plan(request: PlanRequest) -> Plan:
                    peak_angle_rates=None if steps is None else steps * timed.peak_speed,
                    peak_angle_accelerations=None if steps is None
                    else steps * timed.peak_speed_rate)
+
+
+def _plan_moving(request: PlanRequest, quats: list, positions: list, samples: int,
+                 tolerance: float, limits: Tuple[float, float, float],
+                 start_rates: Tuple[np.ndarray, np.ndarray], warnings: list) -> Plan:
+    """Plan from a moving start to rest at the goal (:mod:`so3_interp.trajectory.online`)."""
+    t = sample_times(samples)
+    motion, sampled = moving_start(quats[0], quats[1], *start_rates, *limits, t)
+    duration = motion.duration
+    # The path's parameter: how far along the geodesic's axis (past 1 where it overshoots).
+    if motion.angle > 0.0:
+        s, speed, rate = (sampled.chart[k][:, 0] / motion.angle for k in range(3))
+    else:  # no way to go but back: the positions move at a constant speed
+        s, speed, rate = t, np.full(samples, 1.0 / duration if duration > 0 else 0.0), 0 * t
+    rotation_vector = motion.angle * motion.frame[:, 0]
+    matrices = matrix_from_quaternion(sampled.quaternions)
+    # The geodesic where the path has got to along its axis: exp(s a_g) R_0.
+    geodesic = geodesic_path(np.eye(3), rotation_vector, np.clip(s, 0.0, 1.0)) @ matrices[0]
+    distances = distance(matrices, geodesic, request.norm)
+    deviations = distances if request.norm == 'angle' else distance(matrices, geodesic, 'angle')
+    deviation = float(np.max(deviations))
+    if tolerance > 0 and deviation > tolerance:
+        raise ValueError(f'path deviates {deviation:.6g} rad from the geodesic, more than'
+                         f' tolerance {tolerance!r}')
+    delta = positions[1] - positions[0]
+    path = 'geodesic' if motion.geodesic else 'chart curve'
+    rows = (
+        ('parameterization', request.parameterization), ('combination', 'n/a'),
+        ('transition', 'n/a'), ('norm', request.norm), ('samples', str(samples)),
+        ('total', _number(np.sum(distances))), ('max', _number(np.max(distances))),
+        ('mean', _number(np.mean(distances))), ('geodesic_angle', _number(motion.angle)),
+        ('path_length', _number(path_length(matrices))),
+        ('max_angle_deviation', _number(deviation)), ('start_singular', 'false'),
+        ('goal_singular', 'false'), ('start_lock_offset', _number(0.0)),
+        ('goal_lock_offset', _number(0.0)), ('antipodal', 'false'),
+        ('timing', request.timing), ('duration', _number(duration)),
+        ('peak_angular_velocity', _number(sampled.peaks[0])),
+        ('peak_angular_acceleration', _number(sampled.peaks[1])),
+        ('peak_angular_jerk', _number(sampled.peaks[2])),
+        ('start_angular_velocity', ' '.join(_number(v) for v in start_rates[0])),
+        ('start_angular_acceleration', ' '.join(_number(v) for v in start_rates[1])),
+        ('path', path),
+    ) + tuple(('warning', w) for w in warnings)
+    message = '; '.join(warnings) or (f'{samples} samples from a moving start on the {path},'
+                                      f' arriving in {duration:.6g} s')
+    return Plan(level='WARN' if warnings else 'OK', message=message, t=t,
+                quaternions=sampled.quaternions, positions=positions[0] + s[:, None] * delta,
+                distances=distances, report=rows, tau=sampled.tau,
+                angular_velocity=sampled.omega, angular_acceleration=sampled.alpha,
+                linear_velocity=speed[:, None] * delta,
+                linear_acceleration=rate[:, None] * delta, duration=duration, s=s,
+                peak_angular_velocity=float(sampled.peaks[0]),
+                peak_angular_acceleration=float(sampled.peaks[1]),
+                peak_angular_jerk=float(sampled.peaks[2]), knots=np.array([0.0, duration]))
 
 
 def _served(timed: Union[Timed, Through], delta: np.ndarray, **fields) -> Plan:

@@ -1,0 +1,87 @@
+"""plan() from a moving start: the request's start rates, their refusals and the report."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from so3_interp.planner import plan, PlanRequest
+
+START = Rotation.from_euler('ZYZ', [30, 50, 70], degrees=True).as_quat()
+GOAL = Rotation.from_euler('ZYZ', [70, 150, 80], degrees=True).as_quat()
+LIMITS = {'timing': 'optimal', 'max_angular_velocity': 1.0, 'max_angular_acceleration': 2.0}
+
+
+def request(**fields):
+    return PlanRequest(**{'start': START, 'goal': GOAL, **LIMITS, **fields})
+
+
+@pytest.mark.parametrize('jerk', [0.0, 10.0])
+def test_leaves_in_the_start_state_and_arrives_at_rest(jerk):
+    omega, alpha = np.array([0.3, -0.6, 0.2]), np.array([0.5, 0.2, -0.4])
+    result = plan(request(start_angular_velocity=omega, start_angular_acceleration=alpha,
+                          max_angular_jerk=jerk, samples=400))
+    assert result.level == 'OK', result.message
+    assert np.allclose(result.angular_velocity[0], omega, atol=1e-12)
+    if jerk:
+        assert np.allclose(result.angular_acceleration[0], alpha, atol=1e-6)
+    assert (Rotation.from_quat(GOAL).inv()
+            * Rotation.from_quat(result.quaternions[-1])).magnitude() < 1e-9
+    assert np.allclose(result.angular_velocity[-1], 0.0, atol=1e-12)
+    assert result.tau[0] == 0.0 and result.tau[-1] == pytest.approx(result.duration)
+    assert np.max(np.linalg.norm(result.angular_velocity, axis=-1)) <= 1.0 + 1e-9
+    assert result.peak_angular_acceleration <= 2.0 * (1 + 1e-9)
+    report = dict(result.report)
+    assert report['path'] == 'chart curve'
+    assert report['start_angular_velocity'] == ' '.join(repr(float(v)) for v in omega)
+    assert float(report['duration']) == result.duration
+    assert float(report['max_angle_deviation']) > 0.0
+
+
+def test_along_the_geodesic_the_report_names_it_and_it_does_not_stray():
+    axis = (Rotation.from_quat(GOAL) * Rotation.from_quat(START).inv()).as_rotvec()
+    result = plan(request(start_angular_velocity=0.5 * axis / np.linalg.norm(axis)))
+    assert dict(result.report)['path'] == 'geodesic'
+    assert float(dict(result.report)['max_angle_deviation']) < 1e-9
+    # Faster than from rest: it is already moving towards the goal.
+    assert result.duration < plan(request()).duration
+
+
+def test_zero_start_rates_are_the_plan_from_rest():
+    moving = plan(request(start_angular_velocity=(0.0, 0.0, 0.0),
+                          start_angular_acceleration=[0, 0, 0]))
+    rest = plan(request())
+    assert moving.report == rest.report
+    assert np.array_equal(moving.quaternions, rest.quaternions)
+
+
+@pytest.mark.parametrize('fields, words', [
+    ({'timing': 'quintic'}, 'needs timing optimal: timing quintic starts at rest'),
+    ({'parameterization': 'ZYZ'}, 'needs parameterization geodesic or spline'),
+    ({'parameterization': 'quaternion'}, 'needs parameterization geodesic or spline'),
+    ({'start_angular_velocity': (2.0, 0.0, 0.0)}, 'more than max_angular_velocity 1.0'),
+    ({'start_angular_acceleration': (0.0, 3.0, 0.0)}, 'more than max_angular_acceleration'),
+    ({'start_angular_velocity': (math.nan, 0.0, 0.0)}, 'start_angular_velocity'),
+    ({'start_angular_velocity': (1.0, 0.0)}, 'start_angular_velocity'),
+    ({'start_angular_velocity': 'fast'}, 'start_angular_velocity'),
+    ({'start_angular_velocity': (0.1, 0.0, 0.0), 'tolerance': 1e-6}, 'deviates'),
+])
+def test_refusals_name_the_reason(fields, words):
+    result = plan(request(**{'start_angular_velocity': (0.1, 0.2, 0.0), **fields}))
+    assert result.level == 'ERROR'
+    assert words in result.message
+    assert result.quaternions.shape == (0, 4)
+
+
+def test_a_moving_start_needs_an_acceleration_limit():
+    result = plan(request(start_angular_velocity=(0.1, 0.0, 0.0), max_angular_acceleration=0.0))
+    assert result.level == 'ERROR'
+    assert 'max_angular_acceleration' in result.message
+
+
+def test_positions_follow_the_path_to_the_goal_position():
+    result = plan(request(start_angular_velocity=(0.2, 0.1, 0.0), start_position=(0, 0, 0),
+                          goal_position=(1.0, 2.0, 3.0)))
+    assert np.allclose(result.positions[0], 0.0)
+    assert np.allclose(result.positions[-1], (1.0, 2.0, 3.0))
