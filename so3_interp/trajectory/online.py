@@ -48,15 +48,17 @@ CHECK_MARGIN = 0.05
 #: How far below the secant's estimate of the main axis's velocity cap the next try goes.
 CHECK_STEP = 1e-4
 #: Secant steps of the share on the third-order arrivals.
-REFINE_STEPS = 3
+REFINE_STEPS = 2
 #: Bisection steps on the share of the limits the axes across the geodesic get.
-SHARE_STEPS = 12
+SHARE_STEPS = 8
 #: Below this fraction of a limit an axis's start state counts as still (rounding).
 STILL = 1e-12
-#: Regula falsi steps on the peak speed of a jerk-limited axis, and their relative tolerance
-#: on the distance.
+#: Regula falsi steps on the first peak of a jerk-limited axis, and their tolerance on the
+#: distance (relative to it plus 1).
 PEAK_STEPS = 60
 PEAK_TOLERANCE = 1e-13
+#: The same tolerance where only the arrival time is wanted (to choose the axes' shares).
+ARRIVAL_TOLERANCE = 1e-7
 #: Steps (times the duration) of the central differences of omega for alpha and the jerk.
 DIFFERENCE_STEP = 1e-6
 JERK_DIFFERENCE = 1e-4
@@ -169,7 +171,8 @@ def _advance(state: Tuple[float, float, float], pieces) -> Tuple[float, float, f
 
 
 def _third_order(distance: float, speed: float, start_acceleration: float, velocity: float,
-                 acceleration: float, jerk: float) -> List[Tuple[float, float]]:
+                 acceleration: float, jerk: float,
+                 tolerance: float = PEAK_TOLERANCE) -> List[Tuple[float, float]]:
     """
     Return the pieces (duration, jerk) of the fastest motion to rest at ``distance``.
 
@@ -193,7 +196,7 @@ def _third_order(distance: float, speed: float, start_acceleration: float, veloc
                 return first + [(cruise, 0.0)] + last
     for sign in (1.0, -1.0):
         pieces = _two_pulses(sign * distance, sign * speed, sign * start_acceleration,
-                             velocity, acceleration, jerk)
+                             velocity, acceleration, jerk, tolerance)
         if pieces is not None:
             (found if pieces[1] else over).append([(h, sign * j) for h, j in pieces[0]])
     # A start whose acceleration carries it past the velocity limit (it cannot be ramped
@@ -229,7 +232,7 @@ def _pulses(u: float, speed: float, start: float, limit: float,
 
 
 def _two_pulses(distance: float, speed: float, start: float, velocity: float,
-                limit: float, jerk: float):
+                limit: float, jerk: float, tolerance: float):
     """
     Return the two pulses that reach ``distance``, and whether they keep within ``velocity``.
 
@@ -266,7 +269,7 @@ def _two_pulses(distance: float, speed: float, start: float, velocity: float,
     for _ in range(PEAK_STEPS):
         u = (low * f_high - high * f_low) / (f_high - f_low)
         value = miss(u)
-        if abs(value) <= PEAK_TOLERANCE * (abs(distance) + 1.0) or high - low <= 1e-15 * abs(u):
+        if abs(value) <= tolerance * (abs(distance) + 1.0) or high - low <= 1e-15 * abs(u):
             break
         if value > 0.0:
             high, f_high = u, value
@@ -327,23 +330,27 @@ def _axis(state: Tuple[float, float, float], pieces, levels: Optional[List[float
 
 
 def _product(left: np.ndarray, right: np.ndarray) -> np.ndarray:
-    """Return the quaternion products left * right (..., 4), (x, y, z, w)."""
-    v1, w1 = left[..., :3], left[..., 3:]
-    v2, w2 = right[..., :3], right[..., 3:]
-    return np.concatenate([w1 * v2 + w2 * v1 + np.cross(v1, v2),
-                           w1 * w2 - np.sum(v1 * v2, axis=-1, keepdims=True)], axis=-1)
+    """Return the quaternion products left * right (N, 4) of left (N, 4) and right (4,)."""
+    x, y, z, w = right
+    # Right multiplication by one quaternion is one 4 x 4 matrix: one product for all N.
+    return left @ np.array([[w, -z, y, -x], [z, w, -x, -y], [-y, x, w, -z], [x, y, z, w]])
 
 
 def _rotation_vector(start: np.ndarray, goal: np.ndarray) -> np.ndarray:
     """Return a_g (3,) with exp([a_g]x) R_start = R_goal, the shorter way (|a_g| <= pi)."""
-    conjugate = start * np.array([-1.0, -1.0, -1.0, 1.0])
-    relative = _product(goal, conjugate)
-    if relative[3] < 0.0:
-        relative = -relative
-    sine = float(np.linalg.norm(relative[:3]))
+    x, y, z, w = start.tolist()
+    gx, gy, gz, gw = goal.tolist()
+    # The quaternion of R_goal R_start^T: goal times the conjugate of start.
+    rx = -gw * x + gx * w - gy * z + gz * y
+    ry = -gw * y + gy * w - gz * x + gx * z
+    rz = -gw * z + gz * w - gx * y + gy * x
+    rw = gw * w + gx * x + gy * y + gz * z
+    if rw < 0.0:
+        rx, ry, rz, rw = -rx, -ry, -rz, -rw
+    sine = math.sqrt(rx * rx + ry * ry + rz * rz)
     if sine == 0.0:
         return np.zeros(3)
-    return 2.0 * math.atan2(sine, relative[3]) / sine * relative[:3]
+    return (2.0 * math.atan2(sine, rw) / sine) * np.array([rx, ry, rz])
 
 
 def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -423,9 +430,13 @@ class Moving:
 
 def _orientations(start: np.ndarray, a: np.ndarray) -> np.ndarray:
     """Return exp([a]x) R_0 as quaternions (N, 4), continuous in a (no sign jumps)."""
-    half = 0.5 * np.linalg.norm(a, axis=-1)
-    steps = np.concatenate([(0.5 * np.sinc(half / np.pi))[:, None] * a,
-                            np.cos(half)[:, None]], axis=-1)
+    angle = np.sqrt(np.einsum('ij,ij->i', a, a))
+    # sin(theta / 2) / theta, its series where theta is near 0.
+    safe = np.where(angle < 1e-4, 1.0, angle)
+    ratio = np.where(angle < 1e-4, 0.5 - angle * angle / 48, np.sin(0.5 * safe) / safe)
+    steps = np.empty((a.shape[0], 4))
+    steps[:, :3] = ratio[:, None] * a
+    steps[:, 3] = np.cos(0.5 * angle)
     return _product(steps, start)
 
 
@@ -488,45 +499,51 @@ def _shares(targets: np.ndarray, speeds: np.ndarray, starts: np.ndarray,
     floors = np.abs(starts) / acceleration
     if float(floors @ floors) >= 1.0:  # the start state fills the box: no room to share
         return floors / math.sqrt(float(floors @ floors))
-    need = np.array([_arrival(targets[k], speeds[k], starts[k], velocity, acceleration, jerk)
-                     for k in (1, 2)])
-    if not np.any(need > 0.0):
+    targets, speeds, starts, floors = (values.tolist() for values in
+                                       (targets, speeds, starts, floors))
+    need = [_arrival(targets[k], speeds[k], starts[k], velocity, acceleration, jerk)
+            for k in (1, 2)]
+    if not max(need) > 0.0:
         return np.array([1.0, 0.0, 0.0])
-    weights = need / np.max(need)
+    weights = [value / max(need) for value in need]
+    room = 1.0 - floors[0]**2  # what the main axis's start leaves to the others
 
-    def split(share: float) -> np.ndarray:
-        across = np.maximum(floors[1:], share * weights)
-        room = 1.0 - floors[0]**2
-        if float(across @ across) > room:  # the main axis keeps what its start takes
-            across = floors[1:] + (across - floors[1:]) * math.sqrt(max(
-                room - float(floors[1:] @ floors[1:]), 0.0) / max(
-                float((across - floors[1:]) @ (across - floors[1:])), 1e-300))
-        return np.concatenate([[math.sqrt(max(1.0 - float(across @ across), 0.0))], across])
+    def split(share: float) -> List[float]:
+        extra = [max(share * w - f, 0.0) for w, f in zip(weights, floors[1:])]
+        across = [f + e for f, e in zip(floors[1:], extra)]
+        if across[0]**2 + across[1]**2 > room:  # shrink the extra until it fits
+            a = extra[0]**2 + extra[1]**2
+            b = floors[1] * extra[0] + floors[2] * extra[1]
+            c = floors[1]**2 + floors[2]**2 - room
+            fit = (-b + math.sqrt(max(b * b - a * c, 0.0))) / a
+            across = [f + fit * e for f, e in zip(floors[1:], extra)]
+        return [math.sqrt(max(1.0 - across[0]**2 - across[1]**2, 0.0))] + across
 
-    def times(fractions: np.ndarray, arrival) -> List[float]:
-        return [arrival(targets[k], speeds[k], starts[k], *(fractions[k] * limits))
+    def times(share: float, arrival) -> List[float]:
+        fractions = split(share)
+        return [arrival(targets[k], speeds[k], starts[k], fractions[k] * velocity,
+                        fractions[k] * acceleration, fractions[k] * jerk)
                 if fractions[k] > 0.0 else arrival(targets[k], speeds[k], starts[k], 0.0, 0.0,
                                                    0.0)
                 for k in range(3)]
 
-    def late(share: float, arrival=_arrival) -> float:
-        found = times(split(share), arrival)
+    def late(share: float) -> float:
+        found = times(share, _arrival)
         return found[0] - max(found[1:])
 
     low, high = 0.0, 1.0
     if late(low) >= 0.0:
-        return split(low)
+        return np.array(split(low))
     for _ in range(SHARE_STEPS):
         middle = 0.5 * (low + high)
         low, high = (middle, high) if late(middle) < 0.0 else (low, middle)
     # Where the main axis is the sooner at every share, it keeps the least tried.
     share = low if high == 1.0 else high
     if math.isinf(jerk):
-        return split(share)
+        return np.array(split(share))
     # The jerk lengthens a short axis's motion more than a long one's: a few steps of the
     # secant on the third-order arrivals from there, keeping the earliest found.
-    return split(_crossing(lambda u: late(u, _exact_arrival), share,
-                           lambda u: max(times(split(u), _exact_arrival))))
+    return np.array(split(_crossing(lambda u: times(u, _exact_arrival), share)))
 
 
 def _exact_arrival(distance: float, speed: float, start: float, velocity: float,
@@ -534,27 +551,39 @@ def _exact_arrival(distance: float, speed: float, start: float, velocity: float,
     """Return one axis's arrival under the third-order law (inf where it cannot move)."""
     if velocity <= 0.0 or acceleration <= 0.0:
         return 0.0 if distance == 0.0 and speed == 0.0 and start == 0.0 else math.inf
-    return _plan_axis(distance, speed, start, velocity, acceleration, jerk).duration
+    return sum(h for h, _ in _third_order(distance, speed, start, velocity, acceleration,
+                                          jerk, ARRIVAL_TOLERANCE))
 
 
-def _crossing(late, share: float, arrival) -> float:
-    """Return the share near ``share`` where ``late`` crosses 0, the earliest ``arrival`` seen."""
-    best, best_time = share, arrival(share)
+def _crossing(times, share: float) -> float:
+    """
+    Return the share near ``share`` where the main axis's arrival meets the others'.
+
+    ``times(share)`` gives the three arrivals; the share with the earliest last arrival
+    seen is returned (regula falsi on main minus the others, REFINE_STEPS steps).
+    """
+    found = {}
+
+    def late(u: float) -> float:
+        arrivals = times(u)
+        found[u] = max(arrivals)
+        return arrivals[0] - max(arrivals[1:])
+
+    late(share)
     low, high = 0.5 * share, min(1.0, 1.5 * share + 0.05)
     f_low, f_high = late(low), late(high)
-    if not (f_low < 0.0 < f_high):
-        return best
-    for _ in range(REFINE_STEPS):
-        middle = (low * f_high - high * f_low) / (f_high - f_low)
-        value = late(middle)
-        found = arrival(middle)
-        if found < best_time:
-            best, best_time = middle, found
-        if value < 0.0:
-            low, f_low = middle, value
-        else:
-            high, f_high = middle, value
-    return best
+    if f_low < 0.0 < f_high:
+        for _ in range(REFINE_STEPS):
+            if math.isinf(f_high):  # an axis with no share cannot move: halve instead
+                middle = 0.5 * (low + high)
+            else:
+                middle = (low * f_high - high * f_low) / (f_high - f_low)
+            value = late(middle)
+            if value < 0.0:
+                low, f_low = middle, value
+            else:
+                high, f_high = middle, value
+    return min(found, key=found.get)
 
 
 def moving_start(start: np.ndarray, goal: np.ndarray, omega: np.ndarray, alpha: np.ndarray,
@@ -643,8 +672,8 @@ def _sample(motion: Moving, t: np.ndarray, limits: np.ndarray) -> Sampled:
     jerk = not math.isinf(limits[2])
     states, omega, alpha, third = motion.rates(grid, jerk)
     n = t.size
-    peaks = np.array([float(np.max(np.linalg.norm(rate, axis=-1))) if rate is not None else 0.0
-                      for rate in (omega, alpha, third)])
+    peaks = np.array([math.sqrt(float(np.max(np.einsum('ij,ij->i', rate, rate))))
+                      if rate is not None else 0.0 for rate in (omega, alpha, third)])
     chart = tuple(state[:n] for state in states)
     speeds = states[1]
     worst = int(np.argmax(np.einsum('ij,ij->i', speeds, speeds)))
