@@ -265,8 +265,13 @@ def _plan(request: PlanRequest) -> Plan:
         return _plan_moving(request, quats, positions, samples, tolerance, limits[:3],
                             start_rates, warnings)
     if len(waypoints) or len(times) or request.parameterization == 'spline':
+        if moving and request.parameterization != 'spline':
+            raise ValueError(f'start_angular_velocity {describe(start_rates[0])} through'
+                             ' waypoints needs parameterization spline: the segments of'
+                             f' {request.parameterization} each start at rest')
         return _plan_through(request, quats, positions, samples, duration, tolerance, limits,
-                             lock_tolerance, warnings, times, waypoint_positions)
+                             lock_tolerance, warnings, times, waypoint_positions,
+                             start_rates[0] if moving else None)
     # Rotations of quaternions just normalized: compare's checks of them would be redundant.
     start, goal = matrix_from_quaternion(np.stack(quats))
     comparison = compare_rotations(start, goal, request.parameterization,
@@ -375,8 +380,13 @@ def _served(timed: Union[Timed, Through], delta: np.ndarray, **fields) -> Plan:
 
 def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, duration: float,
                   tolerance: float, limits: Tuple[float, ...], lock_tolerance: float,
-                  warnings: list, times: Sequence, waypoint_positions: Sequence) -> Plan:
-    """Plan through the K orientations ``quats``: a piecewise line or the spline."""
+                  warnings: list, times: Sequence, waypoint_positions: Sequence,
+                  start_rate: Optional[np.ndarray] = None) -> Plan:
+    """
+    Plan through the K orientations ``quats``: a piecewise line or the spline.
+
+    ``start_rate``, the spline's only, is omega at the first waypoint (None: at rest).
+    """
     matrices = matrix_from_quaternion(np.stack(quats))
     given = len(times) > 0
     knots = knot_times(matrices, None if given else duration, times if given else None)
@@ -392,7 +402,7 @@ def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, d
                              ' it, or moves along it as fast as the limits allow (optimal)')
         piecewise, reference = None, piecewise_geodesic(matrices, counts)
         through = time_spline(RotationSpline(knots, matrices), grid.tau, *limits[:3],
-                              timing=request.timing)
+                              timing=request.timing, start_angular_velocity=start_rate)
         sampled, distances = through.matrices, distance(through.matrices, reference,
                                                         request.norm)
     else:
@@ -424,6 +434,8 @@ def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, d
     report = _through_report(request, piecewise, through, distances, deviation,
                              float(path_length(sampled)), float(path_length(reference)),
                              warnings, angle_peaks)
+    if start_rate is not None:
+        report += (('start_angular_velocity', ' '.join(_number(v) for v in start_rate)),)
     total = float(np.sum(distances)) if piecewise is None else piecewise.total
     message = '; '.join(warnings) or (f'{samples} samples through {len(quats)} waypoints,'
                                       f' total {total:.6g}')

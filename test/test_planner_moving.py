@@ -85,3 +85,37 @@ def test_positions_follow_the_path_to_the_goal_position():
                           goal_position=(1.0, 2.0, 3.0)))
     assert np.allclose(result.positions[0], 0.0)
     assert np.allclose(result.positions[-1], (1.0, 2.0, 3.0))
+
+
+WAYPOINTS = [Rotation.from_euler('ZYZ', angles, degrees=True).as_quat()
+             for angles in ([-40, 100, 20], [10, 60, -90])]
+
+
+def test_the_spline_leaves_its_first_waypoint_in_the_start_state():
+    omega = np.array([0.2, -0.4, 0.3])
+    result = plan(request(parameterization='spline', waypoints=WAYPOINTS,
+                          start_angular_velocity=omega, samples=300))
+    assert result.level == 'OK', result.message
+    assert np.allclose(result.angular_velocity[0], omega, atol=1e-12)
+    assert np.allclose(result.angular_velocity[-1], 0.0, atol=1e-12)
+    assert (Rotation.from_quat(GOAL).inv()
+            * Rotation.from_quat(result.quaternions[-1])).magnitude() < 1e-9
+    assert np.max(np.linalg.norm(result.angular_velocity, axis=-1)) <= 1.0 * (1 + 1e-9)
+    assert dict(result.report)['start_angular_velocity'] == ' '.join(
+        repr(float(v)) for v in omega)
+    # Through each waypoint, at its knot time.
+    for waypoint, knot in zip(WAYPOINTS, result.knots[1:-1]):
+        at = int(np.argmin(np.abs(result.tau - knot)))
+        near = Rotation.from_quat(result.quaternions[at])
+        assert (Rotation.from_quat(waypoint).inv() * near).magnitude() < 1.0 * abs(
+            result.tau[at] - knot) + 1e-9
+
+
+@pytest.mark.parametrize('fields, words', [
+    ({'parameterization': 'geodesic', 'waypoints': WAYPOINTS}, 'needs parameterization spline'),
+    ({'parameterization': 'spline', 'max_angular_jerk': 10.0}, 'on the geodesic only'),
+])
+def test_moving_starts_through_waypoints_that_are_refused(fields, words):
+    result = plan(request(start_angular_velocity=(0.1, 0.2, 0.0), **fields))
+    assert result.level == 'ERROR'
+    assert words in result.message

@@ -1,5 +1,5 @@
 """
-The time-optimal motion along a path, rest to rest, under limits on omega, alpha and jerk.
+The time-optimal motion along a path, to rest from rest or a moving start, under rate limits.
 
 A path R(s), s in [0, 1], has rates omega_s(s) and alpha_s(s) (:mod:`.rates`).  Moved along in
 time as s(tau), omega = omega_s s' and alpha = alpha_s s'^2 + omega_s s'', so with x = s'^2
@@ -22,6 +22,14 @@ relative in the duration (first order), and between nodes it may exceed a limit 
 curvature of the rates over one interval (second order, below 1e-7 relative on the thesis
 pair); :func:`so3_interp.trajectory.timing.time_law` checks every node and sample and slows
 the law by the factor that removes any excess.
+
+A moving start (``reachability(..., start=x_0)``, the spline from a start_angular_velocity:
+:func:`so3_interp.trajectory.through.time_spline`) is the same two passes with the forward one
+from x_0 instead of rest, the law's first speed s' = sqrt(x_0).  The start's speed is given,
+so the velocity limit does not cap x at s = 0 (the caller checks it); where x_0 is above the
+backward pass's largest x at s = 0 the path cannot stop within its length from that speed (or
+turns too sharply there for it), an :class:`Unreachable` ValueError naming
+start_angular_velocity.  A start of 0 is the rest-to-rest law, exactly.
 
 A path whose omega_s is constant and alpha_s zero (the geodesic) gets the closed form instead:
 bang-coast-bang, T = theta / w + w / a (or 2 sqrt(theta / a) for a short turn), and with a
@@ -56,10 +64,16 @@ ARC_GRID = 64
 Rates = Callable[[np.ndarray], Tuple[np.ndarray, np.ndarray]]
 
 
+class Unreachable(ValueError):
+    """A moving start the path cannot take within the limits (:func:`reachability`)."""
+
+
 @dataclass(frozen=True)
 class Law:
     """
     A time law s(tau) of pieces of constant jerk: piece i starts at ``t[i]`` in state (s, v, a).
+
+    It starts at s = 0 with s' = v[0] (0 but from a moving start) and ends at rest at s = 1.
 
     ``t`` has one more entry than the pieces (the last is the duration); v = ds/dtau,
     a = d^2 s / dtau^2, ``jerk`` d^3 s / dtau^3 of each piece (0 where it is piecewise
@@ -76,7 +90,7 @@ class Law:
 
     @property
     def duration(self) -> float:
-        """Return the time from rest at s = 0 to rest at s = 1."""
+        """Return the time from s = 0 (at rest, or at v[0]) to rest at s = 1."""
         return float(self.t[-1])
 
     def scaled(self, factor: float) -> 'Law':
@@ -170,13 +184,19 @@ def _pieces(phases) -> Law:
 
 
 def reachability(nodes: np.ndarray, node_omega: np.ndarray, node_alpha: np.ndarray,
-                 limits: Limits, speed_cap: Optional[np.ndarray] = None) -> Law:
+                 limits: Limits, speed_cap: Optional[np.ndarray] = None, start: float = 0.0,
+                 path: str = 'the path') -> Law:
     """
     Return the time-optimal law on the grid ``nodes`` of s with these rates at its nodes.
 
     ``nodes`` (M + 1,) increase from 0 to 1; ``node_omega`` and ``node_alpha`` (M + 1, 3) are
     omega_s and alpha_s there; ``limits.acceleration`` or ``limits.speed_rate`` must bound
     the acceleration.  ``speed_cap`` (M + 1,), if given, caps s' at each node besides.
+    ``start`` is x = s'^2 at s = 0, the law's first speed (0: from rest).  It is given: the
+    velocity limit and the caps on s' do not bound it there (the caller checks the start's
+    own speed), the acceleration limit does.  A start above the largest x at s = 0 from which
+    the backward pass can still stop at s = 1 is :class:`Unreachable` (a ValueError) naming
+    start_angular_velocity and ``path``.
     """
     m = len(nodes) - 1
     step = 2.0 * np.diff(nodes)  # x moves by 2 u ds: twice each interval
@@ -188,6 +208,10 @@ def reachability(nodes: np.ndarray, node_omega: np.ndarray, node_alpha: np.ndarr
     if limits.velocity > 0:
         with np.errstate(divide='ignore'):
             cap = np.minimum(cap, limits.velocity**2 / b2)
+    if start > 0:
+        # The start's speed is given, within the velocity limit to the caller's rounding:
+        # a cap a rounding step below it would refuse it.
+        cap[0] = math.inf
     rate = limits.speed_rate * step  # the joint acceleration limit moves x by at most this
     norm = limits.acceleration > 0
     if norm:
@@ -214,11 +238,20 @@ def reachability(nodes: np.ndarray, node_omega: np.ndarray, node_alpha: np.ndarr
     else:
         free = (np.ones(m), np.full(m, math.inf), np.zeros(m))
         lines = {'f': free * 2, 'b': free * 2}
-    cap[0] = cap[-1] = 0.0
+    cap[-1] = 0.0
+    if not start > 0:
+        cap[0] = 0.0
     # Backward from rest at s = 1: the largest x from which the end can still be reached.
     top = _sweep(cap[-2::-1].tolist(), [v[::-1].tolist() for v in lines['b']],
                  rate[::-1].tolist())[::-1]
-    x = _sweep(top[1:], [v.tolist() for v in lines['f']], rate.tolist())
+    if start > top[0]:
+        given, fastest = (math.sqrt(value * b2[0]) for value in (start, top[0]))
+        reason = (f'{path} turns too sharply at its start for that speed' if start > cap[0]
+                  else f'{path} cannot stop within its length from that speed (nor slow'
+                  ' down in time for its turns)')
+        raise Unreachable(f'start_angular_velocity of norm {given:.6g} rad/s: {reason} under'
+                          f' these limits (at most {fastest:.6g} rad/s there)')
+    x = _sweep(top[1:], [v.tolist() for v in lines['f']], rate.tolist(), start)
     x = np.array(x)
     root = np.sqrt(x)
     with np.errstate(divide='ignore'):
@@ -228,9 +261,9 @@ def reachability(nodes: np.ndarray, node_omega: np.ndarray, node_alpha: np.ndarr
                (node_omega, node_alpha))
 
 
-def _sweep(bound, lines, rates):
+def _sweep(bound, lines, rates, start: float = 0.0):
     """
-    Step from rest along the nodes, each time to the largest next x the limits allow.
+    Step from x = ``start`` (rest) along the nodes, each to the largest next x allowed.
 
     ``lines`` holds, per step, the coefficients (p, q, w) of the two limits (one at each
     node) on the next x = p x + sqrt(q - w x^2); ``rates`` bound each step of x (the joint
@@ -238,8 +271,8 @@ def _sweep(bound, lines, rates):
     scalar loop is the one sequential part of the law; everything else is numpy.
     """
     sqrt = math.sqrt
-    value = 0.0
-    out = [0.0]
+    value = start
+    out = [start]
     for cap, rate, p1, q1, w1, p2, q2, w2 in zip(bound, rates, *lines):
         square = value * value
         root = q1 - w1 * square

@@ -20,7 +20,13 @@ sides of the interior knots j = 1 ... K - 2 give the block-tridiagonal equations
 nonlinear through N, the part of the acceleration quadratic in p'.  The end conditions are
 scipy's: w_0 = d_0 / h_0 and w_K-1 = d_K-2 / h_K-2, the first and the last knot move at the
 constant rate of the geodesic to their neighbour (neither the natural nor the not-a-knot
-end).  K = 2 is the geodesic itself at constant speed.
+end).  K = 2 is the geodesic itself at constant speed.  A ``start_rate`` (omega at the first
+knot, fixed frame, rad/s in the spline's own time) replaces the first condition: w_0 =
+R_0^-1 start_rate, known as the end rates are, so it moves to the right-hand side of the
+first interior knot's equation and only the interior rates stay unknown; the spline leaves
+its first waypoint along start_rate at that speed (against its first segment, if so: it
+turns back within the first piece), C2 at the interior knots as before.  K = 2 with a start
+rate is the cubic p_0 from w_0 to w_1 = d_0 / h_0, no longer a geodesic.
 
 Rates are in the fixed frame, as everywhere in the package: dR/dt = [omega]x R, omega =
 R_k J_l(p) p' and alpha = d omega / dt = R_k (J_l(p) p'' + d J_l(p) / dt p'), with the left
@@ -55,7 +61,7 @@ the Newton steps and the cyclic reduction's levels.
 """
 
 import functools
-from typing import List, Tuple
+from typing import List, Optional, Tuple
 
 import numpy as np
 
@@ -63,7 +69,7 @@ from .rates import SERIES_ANGLE
 from ..paths.geodesic import relative_rotation_vector
 from ..paths.waypoints import check_steps
 from ..rotations.matrices import check_rotation
-from ..rotations.validation import as_float_array, describe
+from ..rotations.validation import as_float_array, describe, exact
 
 #: Newton stops once what its steps leave is at most this times the largest knot rate.
 TOLERANCE = 1e-13
@@ -101,25 +107,33 @@ class RotationSpline:
     ``times`` must be finite and strictly increasing, K >= 2, and each matrix a rotation
     (``check_rotation``); anything else is a ValueError naming the argument.  Attributes,
     read-only copies: ``times`` (K,), ``matrices`` (K, 3, 3) and ``knot_angular_velocities``
-    (K, 3), omega at the knots in rad/s, fixed frame.  Calling it samples it (see
+    (K, 3), omega at the knots in rad/s, fixed frame.  ``start_rate`` (3,), finite, rad/s in
+    the fixed frame, is omega at the first knot instead of scipy's end condition there
+    (module docstring); None keeps scipy's.  Calling it samples it (see
     :meth:`__call__`): at the knots it gives the waypoints back, exactly but for the last,
     R_K-2 exp(d_K-2), which meets it to rounding (to check_rotation's 1e-6 for matrices
     that far from SO(3)).  Neighbours exactly a half turn apart are joined about the axis
     the package's ``log`` picks.
     """
 
-    def __init__(self, times, matrices) -> None:
+    def __init__(self, times, matrices, start_rate: Optional[np.ndarray] = None) -> None:
         """Check the waypoints and solve for the knot rates (see the module docstring)."""
         times = _knot_times(times)
         matrices = check_rotation(matrices, 'matrices')
         if matrices.shape != (times.size, 3, 3):
             raise ValueError(f'matrices must have shape ({times.size}, 3, 3), one rotation per'
                              f' time, got shape {matrices.shape}')
+        first = None
+        if start_rate is not None:
+            # R_0 w_0 is omega at the first knot: solving for w_0, rather than taking R_0^T,
+            # gives start_rate back to rounding even for a matrix check_rotation let pass
+            # 1e-6 off SO(3).
+            first = np.linalg.solve(matrices[0], exact(start_rate, 'start_rate', (3,)))
         # Component-first, segment or knot last, here and below: numpy loops along the
         # segments, not over 3 x 3 blocks.
         steps = np.diff(times)
         deltas = np.ascontiguousarray(relative_rotation_vector(matrices[:-1], matrices[1:]).T)
-        rates, inverse = _knot_rates(steps, deltas)
+        rates, inverse = _knot_rates(steps, deltas, first)
         # p_k'(h_k), then the cubics' coefficients of tau, tau^2 and tau^3 (Hermite form).
         start, end = rates[:, :-1], np.einsum('ijn,jn->in', inverse, rates[:, 1:])
         self._coefficients = np.stack([start, (3 * deltas - steps * (2 * start + end)) / steps**2,
@@ -244,11 +258,13 @@ def _product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.einsum('ijn,jkn->ikn', a, b)
 
 
-def _knot_rates(steps: np.ndarray, deltas: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+def _knot_rates(steps: np.ndarray, deltas: np.ndarray,
+                first: Optional[np.ndarray] = None) -> Tuple[np.ndarray, np.ndarray]:
     """
     Return the body-frame knot rates w (3, K) by Newton's method, and J_r(d)^-1 (3, 3, K - 1).
 
-    ``deltas`` are the segments' d (3, K - 1).  N(d, v) = (d . v) C v + c v x (d x v), with
+    ``deltas`` are the segments' d (3, K - 1); ``first`` (3,), if given, is w_0 instead of
+    d_0 / h_0.  N(d, v) = (d . v) C v + c v x (d x v), with
     C = -b' / theta [d]x + c' / theta [d]x^2, is the body acceleration's term quadratic in
     v = p'(h) = A w, A = J_r(d)^-1, at the end of the segment before knot j; d is fixed, so
     N is an exact quadratic form Q_iab w_a w_b in the knot rate: with d . A w = d . w
@@ -260,7 +276,7 @@ def _knot_rates(steps: np.ndarray, deltas: np.ndarray) -> Tuple[np.ndarray, np.n
     identity = np.eye(3)[..., None]
     inverse = identity + 0.5 * skew + _inverse_coefficient(np.linalg.norm(deltas, axis=0)) * square
     rates = np.zeros((3, steps.size + 1))
-    rates[:, 0] = deltas[:, 0] / steps[0]
+    rates[:, 0] = deltas[:, 0] / steps[0] if first is None else first
     rates[:, -1] = deltas[:, -1] / steps[-1]
     if steps.size == 1:
         return rates, inverse

@@ -18,7 +18,8 @@ from so3_interp.comparison.candidates import compare
 from so3_interp.planner import plan, PlanRequest
 from so3_interp.rotations.euler import euler_to_matrix
 from so3_interp.rotations.quaternions import quaternion_from_matrix
-from so3_interp.trajectory.optimal import Filtered, seven_phase
+from so3_interp.trajectory.optimal import (Filtered, GRID, Limits, reachability, seven_phase,
+                                           Unreachable)
 from so3_interp.trajectory.rates import candidate_rates
 from so3_interp.trajectory.timing import time_path
 
@@ -298,3 +299,67 @@ def test_joint_limits_bound_each_angle_and_one_is_met():
 def test_refusals_name_the_reason(fields, reason):
     result = plan(PlanRequest(start=QA, goal=QB, **fields))
     assert result.level == 'ERROR' and reason in result.message, result.message
+
+
+# --- reachability from a moving start -------------------------------------------------------
+
+def turn(theta: float, nodes: int = GRID + 1):
+    """Return the grid of s and omega_s, alpha_s (nodes, 3) of a geodesic of angle theta."""
+    return (np.linspace(0.0, 1.0, nodes), np.tile([0.0, 0.6 * theta, 0.8 * theta], (nodes, 1)),
+            np.zeros((nodes, 3)))
+
+
+def moving_time(theta: float, speed: float, velocity: float, acceleration: float) -> float:
+    """Return the fastest time over theta from ``speed`` to rest: accelerate, cruise, brake."""
+    peak = min(velocity, math.sqrt(acceleration * theta + speed**2 / 2))
+    cruise = (theta - (2 * peak**2 - speed**2) / (2 * acceleration)) / peak
+    return (peak - speed) / acceleration + peak / acceleration + cruise
+
+
+@pytest.mark.parametrize('theta, speed, velocity, acceleration', [
+    (2.0, 0.5, 1.0, 1.0), (0.3, 0.9, 1.0, 2.0), (3.0, 1.0, 1.0, 0.5), (1.0, 0.1, 5.0, 1.0),
+    (1.5, W, W, A)])
+def test_from_a_moving_start_the_geodesic_takes_the_closed_form_time(
+        theta, speed, velocity, acceleration):
+    start = (speed / theta) ** 2
+    law = reachability(*turn(theta), Limits(velocity, acceleration), start=start)
+    assert law.v[0] == math.sqrt(start)
+    # Second order in the interval where a switch falls between nodes: 8e-7 measured.
+    assert law.duration == pytest.approx(moving_time(theta, speed, velocity, acceleration),
+                                         rel=2e-6)
+    assert law(np.array([law.duration]))[1][0] == 0.0
+
+
+def test_a_start_too_fast_to_stop_within_the_path_is_refused():
+    theta, acceleration = 0.5, 2.0
+    fastest = math.sqrt(2 * acceleration * theta)  # braking all the way
+    nodes, omega, alpha = turn(theta)
+    braking = reachability(nodes, omega, alpha, Limits(10.0, acceleration),
+                           start=(fastest / theta) ** 2 * (1 - 1e-9))
+    assert braking.duration == pytest.approx(fastest / acceleration, rel=1e-6)
+    with pytest.raises(Unreachable, match=r'start_angular_velocity of norm 1\.41421 rad/s: the'
+                       ' spline cannot stop within its length from that speed'):
+        reachability(nodes, omega, alpha, Limits(10.0, acceleration),
+                     start=(fastest / theta) ** 2 * (1 + 1e-9), path='the spline')
+    assert issubclass(Unreachable, ValueError)
+
+
+def test_a_start_faster_than_the_turn_at_the_start_allows_is_refused():
+    # |alpha_s x omega_s| / |omega_s| = 2 at s = 0: x = s'^2 above A / 2 leaves no u there.
+    nodes = np.linspace(0.0, 1.0, GRID + 1)
+    omega = np.tile([1.0, 0.0, 0.0], (GRID + 1, 1))
+    alpha = np.tile([0.0, 2.0, 0.0], (GRID + 1, 1))
+    law = reachability(nodes, omega, alpha, Limits(0.0, 1.0), start=0.5 * (1 - 1e-12))
+    assert law.v[0] == math.sqrt(0.5 * (1 - 1e-12))
+    with pytest.raises(Unreachable, match='the path turns too sharply at its start'):
+        reachability(nodes, omega, alpha, Limits(0.0, 1.0), start=0.5 * (1 + 1e-9))
+
+
+def test_a_start_at_the_velocity_limit_is_not_capped_below_it_by_rounding():
+    # x_0 = W^2 / |omega_s|^2 may round a step above the cap the limit puts on x at s = 0.
+    theta = 1.3
+    nodes, omega, alpha = turn(theta)
+    start = (W / theta) ** 2 * (1 + 1e-15)
+    law = reachability(nodes, omega, alpha, Limits(W, A), start=start)
+    assert law.v[0] == math.sqrt(start)
+    assert np.all(law.v[1:] * theta <= W * (1 + 1e-15))

@@ -310,3 +310,106 @@ def test_no_convergence_within_max_iterations_is_a_value_error(monkeypatch):
     monkeypatch.setattr(spline, 'MAX_ITERATIONS', 1)
     with pytest.raises(ValueError, match='times and matrices: the knot rates did not converge'):
         RotationSpline(np.arange(4.0), haar(4, 15))
+
+
+# --- a start rate at the first knot -------------------------------------------------------
+
+def first_rate(times: np.ndarray, matrices: np.ndarray) -> np.ndarray:
+    """Return the first segment's geodesic rate, fixed frame (scipy's, from the rotations)."""
+    body = Rotation.from_matrix(matrices[0].T @ matrices[1]).as_rotvec()
+    return matrices[0] @ body / (times[1] - times[0])
+
+
+def start_rate(times: np.ndarray, matrices: np.ndarray, seed: int) -> np.ndarray:
+    """Return a random fixed-frame rate of about the size of the first segment's rate."""
+    scale = max(float(np.linalg.norm(first_rate(times, matrices))), 0.5)
+    return 2 * scale * np.random.default_rng(seed).normal(size=3)
+
+
+#: The cases above, each with a random start rate, and starts along and against the first
+#: segment (the spline turns back within its first piece).
+START_CASES = ([(times, matrices, start_rate(times, matrices, k))
+                for k, (_, times, matrices) in enumerate(CASES)]
+               + [(uneven_times(5, 16), haar(5, 16),
+                   sign * first_rate(uneven_times(5, 16), haar(5, 16))) for sign in (3.0, -3.0)])
+START_IDS = IDS + ['along the first segment', 'against the first segment']
+
+
+@pytest.mark.parametrize('times, matrices, rate', START_CASES, ids=START_IDS)
+def test_a_start_rate_is_omega_at_the_first_knot_and_the_rest_holds(times, matrices, rate):
+    spline_ = RotationSpline(times, matrices, start_rate=rate)
+    scale = max(float(np.linalg.norm(rate)), 1.0)
+    assert np.max(np.abs(spline_(times[0])[1] - rate)) <= 1e-12 * scale
+    assert np.max(np.abs(spline_.knot_angular_velocities[0] - rate)) <= 1e-12 * scale
+    # The waypoints, and scipy's condition at the last knot, are kept.
+    assert np.max(np.abs(spline_(times)[0] - matrices)) <= 1e-12
+    body = Rotation.from_matrix(matrices[-2].T @ matrices[-1]).as_rotvec()
+    np.testing.assert_allclose(spline_.knot_angular_velocities[-1],
+                               matrices[-2] @ body / (times[-1] - times[-2]), rtol=0,
+                               atol=1e-12)
+
+
+@pytest.mark.parametrize('times, matrices, rate', START_CASES, ids=START_IDS)
+def test_with_a_start_rate_omega_and_alpha_are_continuous_across_every_interior_knot(
+        times, matrices, rate):
+    spline_ = RotationSpline(times, matrices, start_rate=rate)
+    inner = times[1:-1]
+    left, right = spline_(np.nextafter(inner, -np.inf)), spline_(inner)
+    for k in (1, 2):
+        scale = max(float(np.max(np.linalg.norm(right[k], axis=-1), initial=0.0)), 1.0)
+        assert np.all(np.linalg.norm(left[k] - right[k], axis=-1) <= 1e-9 * scale)
+
+
+@pytest.mark.parametrize('times, matrices, rate', START_CASES, ids=START_IDS)
+def test_with_a_start_rate_rates_match_central_differences(times, matrices, rate):
+    spline_ = RotationSpline(times, matrices, start_rate=rate)
+    t = interior_samples(times)
+    matrix, omega, alpha = spline_(t)
+    quotient = (spline_(t + H)[0] - spline_(t - H)[0]) / (2 * H)
+    assert relative(omega, skew_vector(quotient @ np.swapaxes(matrix, -1, -2))) <= 1e-6
+    assert relative(alpha, (spline_(t + H)[1] - spline_(t - H)[1]) / (2 * H)) <= 1e-6
+
+
+@pytest.mark.parametrize('times, matrices', [case[1:] for case in CASES], ids=IDS)
+def test_scipys_own_first_rate_given_as_the_start_rate_is_the_same_spline(times, matrices):
+    # The start rate moves w_0 to the right-hand side: scipy's w_0 = d_0 / h_0, given so,
+    # must solve to scipy's spline (checked against scipy above).
+    given = RotationSpline(times, matrices, start_rate=first_rate(times, matrices))
+    t = np.concatenate([times, interior_samples(times)])
+    ours, theirs = given(t), scipy_fixed_frame(
+        ConvergedScipySpline(times, Rotation.from_matrix(matrices)), t)
+    assert np.max(np.abs(ours[0] - theirs[0])) <= SCIPY_BOUND
+    for mine, other in zip(ours[1:], theirs[1:]):
+        assert relative(mine, other) <= SCIPY_BOUND
+
+
+def test_no_start_rate_is_the_spline_of_scipys_end_condition_bit_for_bit():
+    times, matrices = uneven_times(6, 17), haar(6, 17)
+    t = np.linspace(times[0], times[-1], 101)
+    for default, none in zip(RotationSpline(times, matrices)(t),
+                             RotationSpline(times, matrices, start_rate=None)(t)):
+        np.testing.assert_array_equal(default, none)
+
+
+def test_one_segment_with_a_start_rate_is_the_hermite_cubic_of_its_end_rates():
+    # p(0) = 0, p'(0) = w_0, p(h) = d, p'(h) = J_r(d)^-1 d / h = d / h, in Hermite's basis.
+    times, matrices = np.array([0.5, 2.5]), haar(2, 18)
+    rate = np.array([0.4, -1.1, 0.7])
+    d = Rotation.from_matrix(matrices[0].T @ matrices[1]).as_rotvec()
+    h = times[1] - times[0]
+    u = np.linspace(0.0, 1.0, 11)[:, None]
+    p = ((u**3 - 2 * u**2 + u) * h * (matrices[0].T @ rate) + (-2 * u**3 + 3 * u**2) * d
+         + (u**3 - u**2) * d)
+    expected = matrices[0] @ Rotation.from_rotvec(p).as_matrix()
+    actual = RotationSpline(times, matrices, start_rate=rate)(times[0] + u[:, 0] * h)[0]
+    assert np.max(np.abs(actual - expected)) <= 1e-13
+
+
+@pytest.mark.parametrize('rate, message', [
+    ([1.0, 2.0], r'start_rate must be shape \(3,\)'),
+    ([0.0, np.nan, 1.0], 'start_rate must be finite'),
+    ('fast', 'start_rate must be numeric'),
+])
+def test_bad_start_rates_are_refused(rate, message):
+    with pytest.raises(ValueError, match=message):
+        RotationSpline([0.0, 1.0, 2.0], haar(3, 19), start_rate=rate)
