@@ -42,11 +42,15 @@ START_SLACK = 1e-9
 CHECK_POINTS = 65
 #: Plans with limits scaled down by the excess the check found, at most this many.
 CHECK_ROUNDS = 8
+#: How far under the jerk limit a start's acceleration is ramped out (the chart bends it).
+PREFIX_MARGIN = 0.02
 #: What the check lets pass (rounding), and the margin its slow-down adds.
 CHECK_SLACK = 1e-9
-CHECK_MARGIN = 0.05
+CHECK_MARGIN = 0.5
 #: How far below the secant's estimate of the main axis's velocity cap the next try goes.
 CHECK_STEP = 1e-4
+#: The most of the box the start accelerations' shares may fill together.
+FLOOR_ROOM = 0.75
 #: Secant steps of the share on the third-order arrivals.
 REFINE_STEPS = 2
 #: Bisection steps on the share of the limits the axes across the geodesic get.
@@ -185,6 +189,13 @@ def _third_order(distance: float, speed: float, start_acceleration: float, veloc
     tried, and the fastest of what holds is taken.
     """
     state = (0.0, speed, start_acceleration)
+    if abs(start_acceleration) > acceleration * (1.0 + 1e-12):
+        # More than this axis's share of the limit at the start: ramped into it first.
+        pre = [((abs(start_acceleration) - acceleration) / jerk,
+                -math.copysign(jerk, start_acceleration))]
+        p, v, a = _advance(state, pre)
+        return pre + _third_order(distance - p, v, math.copysign(acceleration, a), velocity,
+                                  acceleration, jerk, tolerance)
     found, over = [], []
     if not math.isinf(velocity):
         for peak in (velocity, -velocity):
@@ -494,11 +505,12 @@ def _shares(targets: np.ndarray, speeds: np.ndarray, starts: np.ndarray,
     """
     velocity, acceleration, jerk = limits
     # An axis may start faster than its share of the velocity limit (it brakes into it, as
-    # Ruckig's axes do), not with more than its share of the acceleration: a jerk-limited
-    # axis could not ramp it down at once.
+    # Ruckig's axes do); its share of the acceleration limit is at least its start's, as far
+    # as FLOOR_ROOM leaves the others room (beyond, it ramps its acceleration into its share).
     floors = np.abs(starts) / acceleration
-    if float(floors @ floors) >= 1.0:  # the start state fills the box: no room to share
-        return floors / math.sqrt(float(floors @ floors))
+    size = math.sqrt(float(floors @ floors))
+    if size > FLOOR_ROOM:  # the start fills the box: an axis ramps its acceleration down first
+        floors *= FLOOR_ROOM / size
     targets, speeds, starts, floors = (values.tolist() for values in
                                        (targets, speeds, starts, floors))
     need = [_arrival(targets[k], speeds[k], starts[k], velocity, acceleration, jerk)
@@ -613,27 +625,62 @@ def moving_start(start: np.ndarray, goal: np.ndarray, omega: np.ndarray, alpha: 
     accelerations[np.abs(accelerations) <= tiny] = 0.0
     geodesic = not (np.any(speeds[1:]) or np.any(accelerations[1:]))
     limits = np.array([_bound(velocity), acceleration, _bound(jerk)])
+    found = _fit(start, frame, angle, targets, speeds, accelerations, limits, t, geodesic, ())
+    if found is None and np.any(accelerations):
+        # Where the shares cannot hold the start's acceleration, Ruckig's way: ramp it out
+        # first, along its own direction at (just under) the jerk limit, then plan from that
+        # state.  omega then moves to omega_0 + alpha_0 T / 2 (T the ramp's time), beyond its
+        # limit where alpha_0 pushes it there: an overshoot no motion avoids.
+        size = float(np.linalg.norm(accelerations))
+        ramp = size / (limits[2] * (1.0 - PREFIX_MARGIN))
+        prefix = tuple([(ramp, -a / ramp)] for a in accelerations.tolist())
+        allowed = max(limits[0], float(np.linalg.norm(speeds + accelerations * ramp / 2)))
+        found = _fit(start, frame, angle, targets, speeds, accelerations, limits, t, geodesic,
+                     prefix, allowed)
+    if found is None:
+        raise ValueError(f'the motion from start_angular_velocity {describe(omega)} was not'
+                         f' brought within the limits in {CHECK_ROUNDS} tries: please report'
+                         ' it')
+    return found
+
+
+def _fit(start: np.ndarray, frame: np.ndarray, angle: float, targets: np.ndarray,
+         speeds: np.ndarray, accelerations: np.ndarray, limits: np.ndarray, t: np.ndarray,
+         geodesic: bool, prefix, allowed: Optional[float] = None):
+    """
+    Return the motion and its samples within the limits, or None after CHECK_ROUNDS tries.
+
+    Each axis starts with ``prefix[k]`` (pieces of jerk, none if empty) and then moves to
+    rest at its target; |omega| may reach ``allowed`` (the limit if None).
+    """
+    begin = [_advance((0.0, speeds[k], accelerations[k]), prefix[k]) if prefix
+             else (0.0, speeds[k], accelerations[k]) for k in range(3)]
+    rest = [targets[k] - begin[k][0] for k in range(3)]
+    after = np.array([state[1] for state in begin])
+    kept = np.array([state[2] for state in begin])
     fractions = (np.array([1.0, 0.0, 0.0]) if geodesic
-                 else _shares(targets, speeds, accelerations, limits))
+                 else _shares(np.array(rest), after, kept, limits))
+    bounds = limits if allowed is None else np.array([allowed, limits[1], limits[2]])
     # The check's slow-down of each axis's limits (rows: axes; columns: omega, alpha, jerk).
     scale = np.ones((3, 3))
     tried = []  # the main axis's velocity scale and the excess of |omega| it gave
     for _ in range(CHECK_ROUNDS):
-        axes = tuple(
-            _plan_axis(targets[k], speeds[k], accelerations[k],
-                       *(fractions[k] * scale[k] * limits))
-            if fractions[k] > 0.0 or speeds[k] != 0.0 or accelerations[k] != 0.0
-            else _axis((0.0, 0.0, 0.0), [], None, 0.0)
-            for k in range(3))
+        axes = tuple(_fitted_axis(k, begin[k], rest[k], speeds[k], accelerations[k],
+                                  prefix[k] if prefix else [],
+                                  fractions[k] * scale[k] * limits if fractions[k] > 0.0
+                                  else np.zeros(3), targets[k])
+                     for k in range(3))
         motion = Moving(start, frame, axes, angle, geodesic)
         sampled = _sample(motion, t, limits)
-        excess = np.maximum(sampled.peaks / limits, 1.0)
+        excess = np.maximum(sampled.peaks / bounds, 1.0)
         if geodesic or np.all(excess <= 1.0 + CHECK_SLACK):
             return motion, sampled
         # Too fast: where an axis across the geodesic still brakes from a start above its
         # share while the main axis speeds up; the main axis makes the room.  alpha and the
         # jerk exceed by the chart's bending: every axis slows.
         if excess[0] > 1.0 + CHECK_SLACK:
+            if not sampled.room > 0.0:  # the axes across alone are too fast: not this way
+                return None
             tried.append((scale[0, 0], excess[0]))
             if len(tried) < 2:
                 scale[0, 0] *= sampled.room
@@ -644,9 +691,21 @@ def moving_start(start: np.ndarray, goal: np.ndarray, omega: np.ndarray, alpha: 
                 step = (at_high - 1.0) * (high - low) / (at_high - at_low)
                 scale[0, 0] = min(high * sampled.room, high - step) * (1.0 - CHECK_STEP)
         scale[:, 1:] /= excess[1:] ** (1.0 + CHECK_MARGIN)
-    raise ValueError(f'the motion from start_angular_velocity {describe(omega)} was not'
-                     f' brought within the limits in {CHECK_ROUNDS} tries (|omega|, |alpha|,'
-                     f' jerk at {describe(sampled.peaks)}): please report it')
+        # Twice for the main axis: where the axes across start with much of the
+        # acceleration, its ramp up meets their ramp down.
+        scale[0, 1:] /= excess[1:] ** (1.0 + CHECK_MARGIN)
+    return None
+
+
+def _fitted_axis(k: int, begin, rest: float, speed: float, start_acceleration: float,
+                 prefix, limits: np.ndarray, target: float) -> Axis:
+    """Return axis ``k``'s motion: ``prefix``, then from its state ``begin`` to rest."""
+    if not (limits[0] > 0.0 or speed != 0.0 or start_acceleration != 0.0):
+        return _axis((0.0, 0.0, 0.0), [], None, 0.0)  # still, with no share: stays so
+    if not prefix:
+        return _plan_axis(target, speed, start_acceleration, *limits)
+    pieces = _third_order(rest, begin[1], begin[2], *limits)
+    return _axis((0.0, speed, start_acceleration), list(prefix) + pieces, None, target)
 
 
 @dataclass(frozen=True)

@@ -154,3 +154,24 @@ def test_a_start_at_rest_on_the_geodesic_is_the_seven_phase_law():
     motion, _ = check_motion(start, goal, np.zeros(3), np.zeros(3), J)
     assert motion.geodesic
     assert motion.duration == pytest.approx(ruckig_arrival(2.0, 0.0, 0.0, V, A, J), rel=1e-12)
+
+
+def test_starts_with_any_acceleration_within_the_limits_are_served():
+    rng = np.random.default_rng(6)
+    t = np.linspace(0.0, 1.0, 400)
+    for k in range(40):
+        start = Rotation.random(random_state=rng.integers(1 << 30)).as_quat()
+        goal = Rotation.random(random_state=rng.integers(1 << 30)).as_quat()
+        omega = random_unit(rng) * rng.uniform(0.0, V)
+        alpha = random_unit(rng) * (A if k % 4 == 0 else rng.uniform(0.0, A))
+        motion, sampled = moving_start(start, goal, omega, alpha, V, A, J, t)
+        assert np.allclose(sampled.omega[0], omega, atol=1e-12)
+        assert np.allclose(sampled.alpha[0], alpha, atol=1e-6)
+        assert (Rotation.from_quat(goal).inv()
+                * Rotation.from_quat(sampled.quaternions[-1])).magnitude() < 1e-9
+        assert np.max(np.linalg.norm(sampled.alpha, axis=-1)) <= A * (1 + 1e-6)
+        # Where alpha_0 pushes |omega| up, ramping it out at the jerk limit overshoots
+        # by at most |alpha_0|^2 / (2 J); otherwise omega keeps within its limit.
+        push = max(float(alpha @ omega) / max(np.linalg.norm(omega), 1e-300), 0.0)
+        bound = V if push == 0.0 else V + A * A / (2 * J)
+        assert np.max(np.linalg.norm(sampled.omega, axis=-1)) <= bound * (1 + 1e-9)
