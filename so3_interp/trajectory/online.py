@@ -688,6 +688,8 @@ def _fit(start: np.ndarray, frame: np.ndarray, angle: float, targets: np.ndarray
                 # Lowering the cap moves the worst point earlier, where the axes across are
                 # faster: the secant through the last two tries, not the room, gets there.
                 (low, at_low), (high, at_high) = tried[-2], tried[-1]
+                if not at_high < at_low:  # the main axis is not what is too fast
+                    return None
                 step = (at_high - 1.0) * (high - low) / (at_high - at_low)
                 scale[0, 0] = min(high * sampled.room, high - step) * (1.0 - CHECK_STEP)
         scale[:, 1:] /= excess[1:] ** (1.0 + CHECK_MARGIN)
