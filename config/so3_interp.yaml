@@ -22,3 +22,5 @@
     frame_id: map               # used when a request's header has none
     joint_name: orientation     # the one joint of ~/trajectory
     lock_tolerance: 1.0e-06     # rad: Euler boundaries this near gimbal lock count as locked
+    initial_orientation: [0.0, 0.0, 0.0, 1.0]  # x, y, z, w: where the first ~/goal starts
+                                #   from, at rest, before any plan (normalized when used)

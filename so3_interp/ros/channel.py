@@ -1,23 +1,28 @@
 """
-One channel of the node: a service, a waypoint input and the topics their plans publish.
+One channel of the node: a service, waypoint and goal inputs and the topics their plans publish.
 
-The plain channel serves ``~/interpolate`` and ``~/waypoints`` and publishes under ``~/``;
-each profile's channel does the same under ``~/<name>/`` with the profile's parameters.  A
-channel's callbacks share one mutually exclusive callback group: its requests are answered one
-at a time, and its topics are published in the order its requests were answered.  Channels
-share nothing else, so on a multi-threaded executor one channel's large plan does not hold up
-another's requests, nor the parameter services.
+The plain channel serves ``~/interpolate``, ``~/waypoints`` and ``~/goal`` and publishes under
+``~/``; each profile's channel does the same under ``~/<name>/`` with the profile's
+parameters.  A channel's callbacks share one mutually exclusive callback group: its requests
+are answered one at a time, and its topics are published in the order its requests were
+answered.  Channels share nothing else, so on a multi-threaded executor one channel's large
+plan does not hold up another's requests, nor the parameter services.
+
+Every served plan becomes the channel's commanded motion (:mod:`so3_interp.ros.commanded`); a
+goal takes it over at its takeover time, from the state it has there.
 """
 
 from collections import deque
 from dataclasses import dataclass
 from functools import partial
+import time
 from typing import Any, Callable, Deque, Dict, List, Optional, Tuple
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray, PoseStamped, QuaternionStamped, Vector3Stamped
 from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
+import numpy as np
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.event_handler import PublisherEventCallbacks, QoSPublisherMatchedInfo
 from rclpy.node import Node
@@ -25,10 +30,12 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray, Header
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
+from .commanded import Commanded, RECENT_PLANS, takeover_rows, takeover_time
 from .messages import (distance_message, fill_poses, fill_trajectory, orientation_message,
                        rate_message, report_message, sample_header)
-from .schedule import (NS_PER_S, pose_times, refusal, resolve_frame, resolve_path_frame,
-                       Schedule, stamp_text, stamps, start_time)
+from .schedule import (NS_PER_S, pose_times, refusal, resolve_frame, resolve_goal_frame,
+                       resolve_path_frame, Schedule, split_stamps, stamp_text, stamp_times,
+                       start_time)
 from .stream import Stream
 from ..planner import Plan, plan, PlanRequest
 
@@ -41,6 +48,9 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 STREAM_DEPTH = 1000
 #: ~/waypoints: every Path is a request, none is dropped while one is planned.
 WAYPOINTS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+#: ~/goal: reliable, as RViz's 2D Goal Pose publishes; of goals that wait, only the latest
+#: is planned.
+GOAL_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 #: A channel whose ``samples`` is at most this answers on the executor's own thread: its
 #: slowest plan, from a locked start, takes about 50 ms there.  Larger ones go to the pool.
 INLINE_SAMPLES = 1000
@@ -61,10 +71,12 @@ class Answer:
 
     plan: Plan
     header: Header
+    times: np.ndarray  # the stamps, ns
     secs: List[int]
     nanosecs: List[int]
     stream: str
     joint_name: str
+    started: bool = False  # its realtime stream runs already: a goal's starts when served
 
 
 @dataclass
@@ -73,13 +85,13 @@ class Report:
 
     plan: Plan
     header: Header
-    name: str  # what asked: interpolate or waypoints, with the profile's name
+    name: str  # what asked: interpolate, waypoints or goal, with the profile's name
     values: Tuple[Tuple[str, str], ...] = ()  # after the plan's rows (the request's echo)
 
 
 class Channel:
     """
-    The service, waypoint input and topics of the plain node ('') or of one profile.
+    The service, waypoint and goal inputs and topics of the plain node ('') or of one profile.
 
     ``values()`` returns a snapshot of the channel's parameters, taken once per request.
     """
@@ -102,6 +114,16 @@ class Channel:
         self._full = {'path': False, 'trajectory': False}
         self._reports: Deque[Report] = deque()
         self._stream: Optional[Stream] = None
+        self._stream_times = np.zeros(0, dtype=np.int64)  # the stamps the stream publishes
+        self._commanded = Commanded()
+        # The latest goal not yet planned, and when it came (time.perf_counter()).
+        self._goal: Optional[PoseStamped] = None
+        self._goal_received = 0.0
+        self._goals_taken = 0  # goals received so far
+        self._goals_seen = 0  # of those, how many the goal guard condition had seen
+        self._goal_waits = 0  # how often in a row it let more goals be taken first
+        self._goals_dropped = 0  # goals replaced by a later one before they were planned
+        self._planning: Deque[float] = deque(maxlen=RECENT_PLANS)  # the last goals' (s)
 
         def publisher(msg_type, name: str, qos) -> Any:
             events = PublisherEventCallbacks(matched=lambda info: self._matched(name, info))
@@ -118,14 +140,19 @@ class Channel:
                                                callback_group=self.group)
         self._report = node.create_publisher(DiagnosticArray, prefix + 'report', LATCHED,
                                              callback_group=self.group)
-        # Triggered by the service callback (run after the response has been sent) and by the
-        # ~/waypoints callback.
+        # Triggered by the service callback (run after the response has been sent), by the
+        # ~/waypoints callback and by the goal guard condition below.
         self._publish_guard = node.create_guard_condition(self._publish_topics,
                                                           callback_group=self.group)
         self.service = node.create_service(GetPlan, prefix + 'interpolate', self._interpolate,
                                            callback_group=self.group)
         self._waypoints = node.create_subscription(Path, prefix + 'waypoints', self._on_waypoints,
                                                    WAYPOINTS_QOS, callback_group=self.group)
+        # Triggered by the ~/goal callback, which only records the goal: this plans the latest.
+        self._goal_guard = node.create_guard_condition(self._plan_latest_goal,
+                                                       callback_group=self.group)
+        self._goals = node.create_subscription(PoseStamped, prefix + 'goal', self._on_goal,
+                                               GOAL_QOS, callback_group=self.group)
 
     def slow(self, entity: Any) -> bool:
         """Whether ``entity``'s callback may take long: a large plan, or a Path to plan."""
@@ -232,22 +259,131 @@ class Channel:
         if result.ok:
             # A new plan preempts the running stream (a refused request leaves it running).
             self._stop_stream()
-            # t0 + tau_i: the plan's own times, also where segments are timed one by one.
-            secs, nanosecs = stamps(t0, result.tau)
-            poses = fill_poses(self._poses, result, header.frame_id, secs, nanosecs,
-                               self._check)
-            # The samples held for a late ~/path subscriber are gone: this plan's follow.
-            self._unsent.clear()
-            self._fresh = Answer(result, header, secs, nanosecs, values['stream'],
-                                 values['joint_name'])
+            poses = self._fill(self._accept(result, header, t0, values))
+        self._queue(report)
+        return poses
+
+    def _accept(self, result: Plan, header: Header, t0: int, values: Dict[str, Any],
+                goal: bool = False) -> Answer:
+        """
+        Make a served plan the channel's motion from t0; return its answer, still to fill.
+
+        A ``goal``'s plan takes over from the running stream, held at t0, which ends there; the
+        goal's own realtime stream starts here, due from t0 on, not after the other topics.
+        """
+        # t0 + tau_i: the plan's own times, also where segments are timed one by one.
+        times = stamp_times(t0, result.tau)
+        secs, nanosecs = split_stamps(times)
+        answer = Answer(result, header, times, secs, nanosecs, values['stream'],
+                        values['joint_name'])
+        self._commanded.follow(result, times, header.frame_id)
+        if goal:
+            after = self._stream
+            if after is not None:
+                after.end()
+            if answer.stream == 'realtime':
+                self._stream = Stream(Schedule(result.tau), self._node.get_clock(),
+                                      partial(self._publish_samples, answer),
+                                      self._node.context, start=t0, after=after)
+                self._stream_times = times
+                answer.started = True
+        return answer
+
+    def _fill(self, answer: Answer) -> List[PoseStamped]:
+        """Fill an accepted plan's samples; queue its topics for the guard condition."""
+        poses = fill_poses(self._poses, answer.plan, answer.header.frame_id, answer.secs,
+                           answer.nanosecs, self._check)
+        # The samples held for a late ~/path subscriber are gone: this plan's follow.
+        self._unsent.clear()
+        self._fresh = answer
+        return poses
+
+    def _queue(self, report: Report) -> None:
+        """Log a plan's level and queue its report (and its topics) for the guard condition."""
         logger = self._node.get_logger()
-        if result.level == 'ERROR':
-            logger.error(f'{report.name} refused: {result.message}')
-        elif result.level == 'WARN':
-            logger.warning(f'{report.name}: {result.message}')
+        if report.plan.level == 'ERROR':
+            logger.error(f'{report.name} refused: {report.plan.message}')
+        elif report.plan.level == 'WARN':
+            logger.warning(f'{report.name}: {report.plan.message}')
         self._reports.append(report)
         self._publish_guard.trigger()
-        return poses
+
+    def _on_goal(self, goal: PoseStamped) -> None:
+        # Only recorded: planned by the goal guard condition, which takes the latest then.
+        try:
+            if self._goal is not None:
+                self._goals_dropped += 1
+            self._goal, self._goal_received = goal, time.perf_counter()
+            self._goals_taken += 1
+            self._goal_guard.trigger()
+        except Exception as error:  # as the service: a raising callback would stop the node
+            self._failed('goal', error)
+
+    def _plan_latest_goal(self) -> None:
+        try:
+            # The executor takes one message of a subscription per wait, so goals that came
+            # while one was planned are taken one wait after another, and this guard runs
+            # between them.  While goals are still being taken it lets the executor take the
+            # next first (a wait more, at most a queue's depth in a row), so that the latest
+            # is planned, not each in turn.
+            if self._goals_taken != self._goals_seen and self._goal_waits < GOAL_QOS.depth:
+                self._goals_seen = self._goals_taken
+                self._goal_waits += 1
+                self._goal_guard.trigger()
+                return
+            self._goals_seen, self._goal_waits = self._goals_taken, 0
+            goal, self._goal = self._goal, None
+            if goal is not None:
+                self._plan_goal(goal, self._goal_received)
+        except Cancelled:
+            pass
+        except Exception as error:
+            self._failed('goal', error)
+
+    def _plan_goal(self, goal: PoseStamped, received: float) -> None:
+        """Plan ``goal`` from the commanded state at the takeover; publish as a service call."""
+        began = time.perf_counter()
+        values = self._values()
+        takeover = takeover_time(self._node.get_clock().now().nanoseconds, self._planning)
+        # Held before planning, so that however long the plan takes, the old stream sends no
+        # sample stamped at or after the takeover; a refused goal lets it go on as it was.
+        held = self._stream
+        if held is not None:
+            held.hold(int(np.searchsorted(self._stream_times, takeover, side='left')))
+        try:
+            state = self._commanded.state(takeover, values['initial_orientation'])
+            header = Header()
+            header.stamp.sec, header.stamp.nanosec = divmod(takeover, NS_PER_S)
+            header.frame_id, reason = resolve_goal_frame(
+                goal.header.frame_id, self._commanded.frame or values['frame_id'])
+            if reason is None:
+                q, p = goal.pose.orientation, goal.pose.position
+                result = plan(self._request(
+                    values, start=tuple(state.orientation.tolist()), goal=(q.x, q.y, q.z, q.w),
+                    start_angular_velocity=tuple(state.angular_velocity.tolist()),
+                    start_angular_acceleration=tuple(state.angular_acceleration.tolist()),
+                    start_position=tuple(state.position.tolist()),
+                    goal_position=(p.x, p.y, p.z)))
+            else:
+                result = refusal(reason)
+            self._check()
+            answer = self._accept(result, header, takeover, values, goal=True) \
+                if result.ok else None
+            # What the takeover lead must cover: the stream has the plan from here on.
+            planning = time.perf_counter() - began
+            self._planning.append(planning)
+            if answer is not None:
+                self._fill(answer)
+        finally:
+            if held is not None:
+                held.resume()  # nothing once the goal's plan has ended it
+        stamp = goal.header.stamp
+        echo = ((('request_stamp', stamp_text(stamp.sec, stamp.nanosec)),
+                 ('request_frame', goal.header.frame_id))
+                + takeover_rows(takeover, state)
+                + (('planning_time', repr(planning)), ('waiting_time', repr(began - received)),
+                   ('goals_dropped', str(self._goals_dropped))))
+        self._queue(Report(result, header, self._label + 'goal', echo))
 
     def _publish_topics(self) -> None:
         try:
@@ -275,9 +411,10 @@ class Channel:
             self._distance.publish(distance_message(answer.plan.distances))
         if answer.stream == 'burst':
             self._publish_samples(answer, range(len(answer.secs)))
-        elif answer.stream == 'realtime':
+        elif answer.stream == 'realtime' and not answer.started:
             self._stream = Stream(Schedule(answer.plan.tau), self._node.get_clock(),
                                   partial(self._publish_samples, answer), self._node.context)
+            self._stream_times = answer.times
 
     def _send_latched(self, name: str, late: bool) -> None:
         """

@@ -6,6 +6,7 @@ ROS-free: ``node.py`` turns each :class:`ParameterSpec` into a declaration with 
 rules are tested without rclpy.
 """
 
+import array
 from dataclasses import dataclass
 import math
 from typing import Any, Optional, Tuple, Union
@@ -15,7 +16,8 @@ from ..paths.geodesic import SAMPLES
 from ..paths.lines import COMBINATIONS, TRANSITIONS
 from ..paths.metrics import NORMS
 from ..planner import PLAN_PARAMETERIZATIONS
-from ..rotations.validation import Number
+from ..rotations.quaternions import normalize_quaternion
+from ..rotations.validation import describe, Number
 from ..trajectory.timing import (ANGLE_ACCELERATION, ANGLE_RATE, ANGULAR_ACCELERATION,
                                  ANGULAR_JERK, ANGULAR_VELOCITY, DURATION, PROFILES)
 
@@ -29,7 +31,7 @@ class ParameterSpec:
     """One parameter: its name, default (which fixes its type) and what values it accepts."""
 
     name: str
-    default: Union[str, int, float]
+    default: Union[str, int, float, Tuple[float, ...]]
     description: str
     choices: Tuple[str, ...] = ()  # the allowed strings; empty: see number or constraints
     number: Optional[Number] = None  # a numeric parameter's rule, the core's own
@@ -119,6 +121,12 @@ PARAMETERS = (
         'max_angle_acceleration', 0.0, 'Euler sequences: largest acceleration (rad/s^2) of'
         ' each of the three angles; 0: no limit. Not with timing linear.',
         number=ANGLE_ACCELERATION),
+    ParameterSpec(
+        'initial_orientation', (0.0, 0.0, 0.0, 1.0), 'The commanded orientation (x, y, z, w)'
+        " before the channel's first plan, at rest: where its first ~/goal starts from.",
+        constraints='a quaternion (x, y, z, w): 4 finite doubles, not all 0; normalized when'
+                    ' used',
+        dynamic_typing=True),
 )
 
 _SPECS = {spec.name: spec for spec in PARAMETERS}
@@ -136,14 +144,31 @@ def canonical(name: str, value: Any) -> Any:
     Return the documented string for a value that YAML typed as a bool or a number.
 
     Unquoted, ``stream: off`` is false, ``norm: 2`` an integer and ``norm: inf`` a double
-    (to ROS's params-file and ``-p`` parser); ``ros2 param set`` reads YAML too.  Any other
-    value is returned as it is.
+    (to ROS's params-file and ``-p`` parser); ``ros2 param set`` reads YAML too.  Likewise
+    ``initial_orientation: [0, 0, 0, 1]`` is an integer array: it is taken as the doubles it
+    spells.  Any other value is returned as it is.
     """
     if name == 'stream' and value is False:
         return 'off'
     if name == 'norm' and type(value) in (int, float) and value in (1, 2, math.inf):
         return {1: '1', 2: '2', math.inf: 'inf'}[value]
+    if (name == 'initial_orientation' and isinstance(value, (list, tuple)) and value
+            and all(type(v) is int for v in value)):
+        return [float(v) for v in value]
     return value
+
+
+def _orientation_refusal(spec: ParameterSpec, value: Any) -> Optional[str]:
+    """Return why ``value`` is not a quaternion parameter's value, or None if it is one."""
+    wanted = f'{spec.name} must be {spec.constraints}; got {describe(value)}'
+    if (not isinstance(value, (list, tuple, array.array)) or len(value) != 4
+            or any(type(v) is not float for v in value)):
+        return wanted
+    try:
+        normalize_quaternion(list(value), spec.name)
+    except ValueError:
+        return wanted
+    return None
 
 
 def validate(name: str, value: Any) -> Optional[str]:
@@ -157,6 +182,8 @@ def validate(name: str, value: Any) -> Optional[str]:
     if spec is None:
         return None
     value = canonical(name, value)
+    if isinstance(spec.default, tuple):
+        return _orientation_refusal(spec, value)
     if spec.choices:
         if value not in spec.choices:
             return f'{name} must be {_one_of(spec.choices)}; got {value!r}'

@@ -27,6 +27,18 @@ def resolve_frame(start: str, goal: str, default: str) -> Tuple[str, Optional[st
     return start or goal or default, None
 
 
+def resolve_goal_frame(goal: str, motion: str) -> Tuple[str, Optional[str]]:
+    """
+    Return the frame of a ~/goal's plan and None, or ``('', reason)`` if the frames differ.
+
+    The plan goes on from the current motion, so it is in that motion's frame, ``motion``; a
+    goal whose frame is set must name it.
+    """
+    if goal and goal != motion:
+        return '', f"goal frame {goal!r} and the current motion's frame {motion!r} differ"
+    return motion, None
+
+
 def resolve_path_frame(path: str, poses: Sequence[str], default: str
                        ) -> Tuple[str, Optional[str]]:
     """
@@ -78,15 +90,24 @@ def start_time(sec: int, nanosec: int, now_ns: int) -> int:
     return sec * NS_PER_S + nanosec or now_ns
 
 
-def stamps(t0_ns: int, tau: np.ndarray) -> Tuple[List[int], List[int]]:
+def stamp_times(t0_ns: int, tau: np.ndarray) -> np.ndarray:
     """
-    Return the stamps t0 + tau_i as two lists of ints: seconds, nanoseconds.
+    Return the stamps t0 + tau_i in ns, an int64 array.
 
     ``tau`` are a plan's own sample times (s), ``Plan.tau``: uniform for two orientations,
     segment by segment through waypoints.
     """
-    ns = t0_ns + np.round(np.asarray(tau, dtype=np.float64) * NS_PER_S).astype(np.int64)
+    return t0_ns + np.round(np.asarray(tau, dtype=np.float64) * NS_PER_S).astype(np.int64)
+
+
+def split_stamps(ns: np.ndarray) -> Tuple[List[int], List[int]]:
+    """Return stamps in ns (:func:`stamp_times`) as two lists of ints: seconds, nanoseconds."""
     return (ns // NS_PER_S).tolist(), (ns % NS_PER_S).tolist()
+
+
+def stamps(t0_ns: int, tau: np.ndarray) -> Tuple[List[int], List[int]]:
+    """Return the stamps t0 + tau_i as two lists of ints: seconds, nanoseconds."""
+    return split_stamps(stamp_times(t0_ns, tau))
 
 
 class Schedule:
@@ -96,25 +117,55 @@ class Schedule:
     ``tau`` are the plan's own sample times (s), ``Plan.tau``, so a plan whose segments are
     timed one by one streams at its own times.  :meth:`due` hands out each index
     once, in order; :meth:`until_next` says how long to wait for the next one.
+
+    A goal that takes over the motion holds the schedule at the takeover (:meth:`hold`)
+    before it is planned, then ends it there (:meth:`end`) if it is served, or lets it go on
+    as if nothing had happened (:meth:`resume`) if it is refused.
     """
 
     def __init__(self, tau: np.ndarray) -> None:
         self._offsets = np.asarray(tau, dtype=np.float64)
         self._next = 0
+        self._end = len(self._offsets)  # the schedule ends before this index
+        self._held: Optional[int] = None  # nothing from this index on until resume or end
+
+    def hold(self, index: int) -> None:
+        """Hand out no index from ``index`` on, until :meth:`resume` or :meth:`end`."""
+        self._held = index
+
+    def resume(self) -> None:
+        """Undo :meth:`hold`: hand out every index as if it had not been held."""
+        self._held = None
+
+    def end(self) -> None:
+        """Make :meth:`hold` final: the schedule ends where it is held."""
+        if self._held is not None:
+            self._end = min(self._end, self._held)
+            self._held = None
+
+    def _stop(self) -> int:
+        """Return the first index not to hand out now."""
+        return self._end if self._held is None else min(self._end, self._held)
 
     def due(self, elapsed: float) -> range:
         """Return the indices not yet handed out whose time is at most ``elapsed`` seconds."""
-        last = int(np.searchsorted(self._offsets, elapsed + 1e-9, side='right'))
+        last = min(int(np.searchsorted(self._offsets, elapsed + 1e-9, side='right')),
+                   self._stop())
         start, self._next = self._next, max(self._next, last)
         return range(start, self._next)
 
     def until_next(self, elapsed: float) -> float:
         """Return the seconds from ``elapsed`` to the next sample's time, at least MIN_TICK."""
-        if self.done:
+        if self._next >= self._stop():
             return MIN_TICK
         return max(float(self._offsets[self._next]) - elapsed, MIN_TICK)
 
     @property
     def done(self) -> bool:
-        """Whether every index has been handed out."""
-        return self._next >= len(self._offsets)
+        """Whether every index up to the end has been handed out."""
+        return self._next >= self._end
+
+    @property
+    def held(self) -> bool:
+        """Whether the schedule waits at a :meth:`hold` for :meth:`resume` or :meth:`end`."""
+        return not self.done and self._next >= self._stop()

@@ -22,7 +22,7 @@ def test_the_issue_lists_every_parameter():
                            'duration', 'norm', 'stream', 'frame_id', 'timing',
                            'max_angular_velocity', 'max_angular_acceleration', 'joint_name',
                            'lock_tolerance', 'max_angular_jerk', 'max_angle_rate',
-                           'max_angle_acceleration']
+                           'max_angle_acceleration', 'initial_orientation']
 
 
 def test_choices_come_from_the_core():
@@ -112,6 +112,34 @@ def test_canonical_leaves_everything_else_alone(name, value):
 ])
 def test_valid_values_pass(name, value):
     assert validate(name, value) is None
+
+
+@pytest.mark.parametrize('value', [
+    [0.0, 0.0, 0.0, 1.0], (0.5, 0.5, 0.5, 0.5), [0.0, 0.0, 3.0, 0.0], [1e300, 1e300, 0.0, 0.0],
+])
+def test_initial_orientation_is_any_nonzero_finite_quaternion(value):
+    assert validate('initial_orientation', value) is None
+
+
+@pytest.mark.parametrize('value', [
+    [0.0, 0.0, 0.0, 0.0], [0.0, math.nan, 0.0, 1.0], [math.inf, 0.0, 0.0, 1.0],
+    [0.0, 0.0, 1.0], [0.0, 0.0, 0.0, 1.0, 0.0], 1.0, 'identity', [True, False, False, True],
+    ['0', '0', '0', '1'],
+])
+def test_initial_orientation_that_is_no_rotation_is_rejected(value):
+    reason = validate('initial_orientation', value)
+    assert reason is not None and reason.startswith('initial_orientation must be a quaternion')
+
+
+def test_initial_orientation_yaml_typed_as_integers_means_the_doubles():
+    # -p initial_orientation:=[0, 0, 0, 1] gives an integer array.
+    assert canonical('initial_orientation', [0, 0, 0, 1]) == [0.0, 0.0, 0.0, 1.0]
+    assert all(type(v) is float for v in canonical('initial_orientation', [0, 1, 0, 0]))
+    assert validate('initial_orientation', [0, 0, 0, 1]) is None
+    assert validate('initial_orientation', [0, 0, 0, 0]) is not None
+    doubles = [0.0, 0.0, 0.0, 1.0]
+    assert canonical('initial_orientation', doubles) is doubles
+    assert SPECS['initial_orientation'].dynamic_typing
 
 
 def test_parameters_of_others_are_not_ours_to_reject():

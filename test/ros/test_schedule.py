@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from so3_interp.ros.schedule import (MIN_TICK, NS_PER_S, pose_times, refusal, resolve_frame,
-                                     resolve_path_frame, Schedule, stamp_text, stamps,
-                                     start_time)
+                                     resolve_goal_frame, resolve_path_frame, Schedule,
+                                     split_stamps, stamp_text, stamp_times, stamps, start_time)
 
 
 @pytest.mark.parametrize('start, goal, frame', [
@@ -86,6 +86,66 @@ def test_stamps_and_schedule_follow_a_plans_own_times():
     assert schedule.until_next(0.6) == pytest.approx(0.9)
     assert list(schedule.due(1.5)) == [3] and not schedule.done
     assert list(schedule.due(2.0)) == [4] and schedule.done
+
+
+def test_stamp_times_are_the_stamps_in_nanoseconds():
+    tau = np.array([0.0, 0.25, 1e-9 / 3, 2.0])
+    times = stamp_times(10 * NS_PER_S + 7, tau)
+    assert times.dtype == np.int64
+    assert times.tolist() == [10 * NS_PER_S + 7 + round(x * NS_PER_S) for x in tau]
+    assert split_stamps(times) == stamps(10 * NS_PER_S + 7, tau)
+
+
+def test_a_held_schedule_hands_out_nothing_from_the_hold_on_and_waits():
+    schedule = Schedule(np.linspace(0.0, 1.0, 11))
+    assert list(schedule.due(0.15)) == [0, 1]
+    schedule.hold(4)
+    assert not schedule.held
+    assert list(schedule.due(0.9)) == [2, 3]  # due up to 9, held before 4
+    assert schedule.held and not schedule.done
+    assert list(schedule.due(1.0)) == []
+    assert schedule.until_next(1.0) == MIN_TICK
+
+
+def test_a_resumed_schedule_goes_on_as_if_never_held():
+    schedule = Schedule(np.linspace(0.0, 1.0, 11))
+    schedule.hold(2)
+    assert list(schedule.due(0.5)) == [0, 1] and schedule.held
+    schedule.resume()
+    assert not schedule.held
+    assert list(schedule.due(0.5)) == [2, 3, 4, 5]  # none lost: those due meanwhile come now
+    assert schedule.until_next(0.5) == pytest.approx(0.1)
+    assert list(schedule.due(1.0)) == list(range(6, 11)) and schedule.done
+
+
+def test_an_ended_schedule_is_done_before_the_hold():
+    schedule = Schedule(np.linspace(0.0, 1.0, 11))
+    schedule.hold(3)
+    assert list(schedule.due(0.1)) == [0, 1] and not schedule.done
+    schedule.end()
+    assert not schedule.held and not schedule.done
+    assert list(schedule.due(1.0)) == [2] and schedule.done and not schedule.held
+    # Final: a later hold further on, undone, does not bring back the rest.
+    schedule.hold(8)
+    schedule.resume()
+    assert list(schedule.due(1.0)) == [] and schedule.done
+    # A hold at or before the samples handed out: held at once; ended, done at once.
+    early = Schedule(np.linspace(0.0, 1.0, 11))
+    assert list(early.due(0.5)) == list(range(6))
+    early.hold(0)
+    assert early.held and list(early.due(1.0)) == []
+    early.end()
+    assert early.done
+    schedule = Schedule(np.linspace(0.0, 1.0, 3))
+    schedule.end()  # nothing held: nothing changes
+    assert list(schedule.due(1.0)) == [0, 1, 2]
+
+
+def test_a_goal_is_in_the_frame_of_the_current_motion():
+    assert resolve_goal_frame('', 'odom') == ('odom', None)
+    assert resolve_goal_frame('odom', 'odom') == ('odom', None)
+    assert resolve_goal_frame('map', 'odom') == \
+        ('', "goal frame 'map' and the current motion's frame 'odom' differ")
 
 
 @pytest.mark.parametrize('path, poses, frame', [
