@@ -23,7 +23,7 @@ import numpy as np
 from .comparison.candidates import compare_rotations, Comparison, MAX_SAMPLES, PARAMETERIZATIONS
 from .comparison.near_lock import check_lock_tolerance, LOCK_TOLERANCE
 from .comparison.piecewise import best_piecewise, Piecewise
-from .paths.geodesic import geodesic_path, geodesic_quaternions, sample_times
+from .paths.geodesic import geodesic_quaternions, sample_times
 from .paths.lines import COMBINATIONS, TRANSITIONS
 from .paths.metrics import distance, NORMS, path_length
 from .paths.waypoints import knot_times, piecewise_geodesic, sample_grid, segment_samples
@@ -324,12 +324,17 @@ def _plan_moving(request: PlanRequest, quats: list, positions: list, samples: in
         s, speed, rate = (sampled.chart[k][:, 0] / motion.angle for k in range(3))
     else:  # no way to go but back: the positions move at a constant speed
         s, speed, rate = t, np.full(samples, 1.0 / duration if duration > 0 else 0.0), 0 * t
-    rotation_vector = motion.angle * motion.frame[:, 0]
-    matrices = matrix_from_quaternion(sampled.quaternions)
-    # The geodesic where the path has got to along its axis: exp(s a_g) R_0.
-    geodesic = geodesic_path(np.eye(3), rotation_vector, np.clip(s, 0.0, 1.0)) @ matrices[0]
-    distances = distance(matrices, geodesic, request.norm)
-    deviations = distances if request.norm == 'angle' else distance(matrices, geodesic, 'angle')
+    # The geodesic where the path has got to along its axis, exp(s a_g) R_0: slerp of the
+    # body-frame rotation vector R_0^T a_g.
+    quaternions = sampled.quaternions
+    body = matrix_from_quaternion(quats[0]).T @ (motion.angle * motion.frame[:, 0])
+    reference = geodesic_quaternions(quats[0], body, np.clip(s, 0.0, 1.0))
+    deviations = _angles(quaternions, reference)
+    if request.norm == 'angle':
+        distances = deviations
+    else:
+        matrices = matrix_from_quaternion(np.concatenate([quaternions, reference]))
+        distances = distance(matrices[:samples], matrices[samples:], request.norm)
     deviation = float(np.max(deviations))
     if tolerance > 0 and deviation > tolerance:
         raise ValueError(f'path deviates {deviation:.6g} rad from the geodesic, more than'
@@ -341,7 +346,7 @@ def _plan_moving(request: PlanRequest, quats: list, positions: list, samples: in
         ('transition', 'n/a'), ('norm', request.norm), ('samples', str(samples)),
         ('total', _number(np.sum(distances))), ('max', _number(np.max(distances))),
         ('mean', _number(np.mean(distances))), ('geodesic_angle', _number(motion.angle)),
-        ('path_length', _number(path_length(matrices))),
+        ('path_length', _number(np.sum(_angles(quaternions[1:], quaternions[:-1])))),
         ('max_angle_deviation', _number(deviation)), ('start_singular', 'false'),
         ('goal_singular', 'false'), ('start_lock_offset', _number(0.0)),
         ('goal_lock_offset', _number(0.0)), ('antipodal', 'false'),
@@ -364,6 +369,15 @@ def _plan_moving(request: PlanRequest, quats: list, positions: list, samples: in
                 peak_angular_velocity=float(sampled.peaks[0]),
                 peak_angular_acceleration=float(sampled.peaks[1]),
                 peak_angular_jerk=float(sampled.peaks[2]), knots=np.array([0.0, duration]))
+
+
+def _angles(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """Return the rotation angles (N,) between unit quaternions (N, 4), either sign."""
+    near = np.where((np.einsum('ij,ij->i', first, second) < 0)[:, None], -second, second)
+    # From the chord, exact for small angles where arccos of the dot product is not: the
+    # quaternions are apart by half the angle, the chord and its sum by its sine and cosine.
+    return 4.0 * np.arctan2(np.linalg.norm(first - near, axis=-1),
+                            np.linalg.norm(first + near, axis=-1))
 
 
 def _served(timed: Union[Timed, Through], delta: np.ndarray, **fields) -> Plan:

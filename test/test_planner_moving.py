@@ -119,3 +119,19 @@ def test_moving_starts_through_waypoints_that_are_refused(fields, words):
     result = plan(request(start_angular_velocity=(0.1, 0.2, 0.0), **fields))
     assert result.level == 'ERROR'
     assert words in result.message
+
+
+@pytest.mark.parametrize('norm', ['1', 'angle'])
+def test_the_report_measures_the_path_as_scipy_does(norm):
+    result = plan(request(start_angular_velocity=(0.3, -0.2, 0.5), norm=norm))
+    report = dict(result.report)
+    rotations = Rotation.from_quat(result.quaternions)
+    steps = (rotations[1:] * rotations[:-1].inv()).magnitude()
+    assert float(report['path_length']) == pytest.approx(np.sum(steps), rel=1e-9)
+    turn = (Rotation.from_quat(GOAL) * Rotation.from_quat(START).inv()).as_rotvec()
+    geodesic = Rotation.from_rotvec(np.clip(result.s, 0, 1)[:, None] * turn) * \
+        Rotation.from_quat(START)
+    deviation = (rotations * geodesic.inv()).magnitude()
+    assert float(report['max_angle_deviation']) == pytest.approx(np.max(deviation), rel=1e-9)
+    if norm == 'angle':
+        assert np.allclose(result.distances, deviation, atol=1e-12)
