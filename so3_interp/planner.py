@@ -265,10 +265,16 @@ def _plan(request: PlanRequest) -> Plan:
         return _plan_moving(request, quats, positions, samples, tolerance, limits[:3],
                             start_rates, warnings)
     if len(waypoints) or len(times) or request.parameterization == 'spline':
+        name, rate = (('start_angular_velocity', start_rates[0]) if np.any(start_rates[0])
+                      else ('start_angular_acceleration', start_rates[1]))
         if moving and request.parameterization != 'spline':
-            raise ValueError(f'start_angular_velocity {describe(start_rates[0])} through'
-                             ' waypoints needs parameterization spline: the segments of'
+            raise ValueError(f'{name} {describe(rate)} through waypoints needs'
+                             ' parameterization spline: the segments of'
                              f' {request.parameterization} each start at rest')
+        if np.any(start_rates[1]) and max_jerk > 0:
+            raise ValueError(f'start_angular_acceleration {describe(start_rates[1])} with'
+                             f' max_angular_jerk {max_jerk!r} is planned on the geodesic only:'
+                             " the spline's shape fixes alpha at its start")
         return _plan_through(request, quats, positions, samples, duration, tolerance, limits,
                              lock_tolerance, warnings, times, waypoint_positions,
                              start_rates[0] if moving else None)

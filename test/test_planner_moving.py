@@ -135,3 +135,13 @@ def test_the_report_measures_the_path_as_scipy_does(norm):
     assert float(report['max_angle_deviation']) == pytest.approx(np.max(deviation), rel=1e-9)
     if norm == 'angle':
         assert np.allclose(result.distances, deviation, atol=1e-12)
+
+
+def test_a_start_acceleration_with_a_jerk_limit_on_the_spline_is_refused_by_its_name():
+    result = plan(request(parameterization='spline', waypoints=WAYPOINTS, max_angular_jerk=10.0,
+                          start_angular_acceleration=(0.5, 0.0, 0.0)))
+    assert result.level == 'ERROR'
+    assert result.message.startswith('start_angular_acceleration')
+    through = plan(request(parameterization='geodesic', waypoints=WAYPOINTS,
+                           start_angular_acceleration=(0.5, 0.0, 0.0)))
+    assert through.message.startswith('start_angular_acceleration [0.5')

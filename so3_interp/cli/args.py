@@ -171,6 +171,41 @@ def add_waypoints(parser: argparse.ArgumentParser, angles: str) -> None:
                         ' s (shifted to start at 0); they replace --duration')
 
 
+#: The flags of the start's motion (path): the PlanRequest field each fills, what it is, its
+#: metavar and its unit's power of the second.
+START_STATE = (('--start-rate', 'start_angular_velocity', 'angular velocity', 'W', 's'),
+               ('--start-acceleration', 'start_angular_acceleration', 'angular acceleration',
+                'A', 's^2'))
+
+
+def add_start_state(parser: argparse.ArgumentParser) -> None:
+    """Add --start-rate and --start-acceleration, the motion the path leaves the start in."""
+    for flag, _, what, metavar, unit in START_STATE:
+        parser.add_argument(flag, nargs='+', type=float, metavar=metavar,
+                            help=f'the {what} x y z at the start (fixed frame, rad/{unit};'
+                            f' deg/{unit} with --degrees): the path leaves the start moving so'
+                            ' and arrives at rest at the goal; --timing optimal on geodesic or'
+                            ' spline only, within the limits (with --waypoints: at its first'
+                            ' row); default 0 0 0, at rest')
+
+
+def start_state(args: argparse.Namespace) -> dict:
+    """
+    Return the PlanRequest fields of --start-rate and --start-acceleration, in radians.
+
+    Each is three finite numbers, in degrees with --degrees; one not given is left out, at
+    rest.
+    """
+    state = {}
+    for flag, field, what, _, unit in START_STATE:
+        typed = getattr(args, flag[2:].replace('-', '_'))
+        if typed is not None:
+            values = numbers(typed, flag, 3, f'{what} x y z,'
+                             f' {"deg" if args.degrees else "rad"}/{unit}')
+            state[field] = tuple((np.radians(values) if args.degrees else values).tolist())
+    return state
+
+
 def knot_times(values, flag: str, count: int) -> List[float]:
     """
     Return ``count`` finite, increasing knot times spanning at most MAX_DURATION.

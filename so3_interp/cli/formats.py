@@ -321,7 +321,8 @@ def through_document(result: Plan, degrees: bool) -> dict:
     Return the JSON object of ``path`` through waypoints (or the spline).
 
     The keys of :func:`path_document` first (``transition`` and ``combination`` may be
-    ``"mixed"``), then the knots, the waypoint report and the rows.
+    ``"mixed"``), then the knots, the waypoint report, the start's motion where it moves
+    and the rows.
     """
     summary = _through_summary(result, degrees)
     report = dict(result.report)
@@ -329,7 +330,39 @@ def through_document(result: Plan, degrees: bool) -> dict:
     return {**head, 'norm': report['norm'], 'samples': int(report['samples']),
             'degrees': degrees,
             **{key: value for key, value in summary.items() if key not in head},
-            'waypoints': int(report['waypoints']), 'rows': path_rows(result, degrees)}
+            'waypoints': int(report['waypoints']), **_start_motion(report, degrees),
+            'rows': path_rows(result, degrees)}
+
+
+def _start_motion(report: dict, degrees: bool) -> dict:
+    """Return the start's omega and alpha that a plan's ``report`` holds (a moving start)."""
+    return {key: _angles([float(v) for v in report[key].split()], degrees).tolist()
+            for key in ('start_angular_velocity', 'start_angular_acceleration') if key in report}
+
+
+def moving_document(result: Plan, degrees: bool) -> dict:
+    """
+    Return the JSON object of ``path`` from a moving start between two orientations.
+
+    The keys of :func:`path_document` (``transition`` and ``combination`` null), then the
+    path's length and largest angle from the geodesic, the start's motion (rad/s and rad/s^2,
+    or deg with ``degrees``), ``path`` (``"geodesic"``, or ``"chart curve"`` where the start
+    leaves it) and the rows.
+    """
+    report = dict(result.report)
+    return {'parameterization': report['parameterization'], 'transition': None,
+            'combination': None, 'norm': report['norm'], 'samples': int(report['samples']),
+            'degrees': degrees, 'total': float(report['total']), 'max': float(report['max']),
+            'geodesic_angle': _report_float(report, 'geodesic_angle', degrees),
+            'timing': report['timing'], 'duration': result.duration,
+            'peak_angular_velocity': float(_angles(result.peak_angular_velocity, degrees)),
+            'peak_angular_acceleration': float(_angles(result.peak_angular_acceleration,
+                                                       degrees)),
+            **_peaks(result, degrees),
+            'path_length': _report_float(report, 'path_length', degrees),
+            'max_angle_deviation': _report_float(report, 'max_angle_deviation', degrees),
+            **_start_motion(report, degrees), 'path': report['path'],
+            'rows': path_rows(result, degrees)}
 
 
 def through_comparison_document(results: Dict[str, Plan], sequence: str, norm: str,

@@ -22,9 +22,9 @@ from typing import Any, Callable, Dict, List, NamedTuple, Optional, TextIO
 import numpy as np
 
 from . import formats, plots
-from .args import (add_boundaries, add_waypoints, boundary, check_distinct, check_output,
-                   euler, euler_sequence, knot_times, Parser, read_waypoints, shown,
-                   unit_quaternion, write_files)
+from .args import (add_boundaries, add_start_state, add_waypoints, boundary, check_distinct,
+                   check_output, euler, euler_sequence, knot_times, Parser, read_waypoints,
+                   shown, START_STATE, start_state, unit_quaternion, write_files)
 from .. import study
 from ..comparison.candidates import compare, Comparison, MAX_SAMPLES
 from ..comparison.near_lock import check_lock_tolerance, LOCK_TOLERANCE, MAX_LOCK_TOLERANCE
@@ -267,6 +267,13 @@ PLANNED_FLAGS = {'max_angular_velocity': '--max-angular-velocity',
 PLANNED_NUMBER = r'[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?'
 PLANNED_NAME = re.compile(r'(?<![\w-])(?P<name>' + '|'.join(map(re.escape, PLANNED_FLAGS))
                           + rf')(?![\w-])(?: (?P<value>{PLANNED_NUMBER})(?![\w.]))?')
+#: The planner's names of the start's motion, with their value (``[1.0 0.0 0.0]``, radians)
+#: and, where it is too large, its norm and the bound it exceeds if that is no flag's.
+PLANNED_START = re.compile(r'(?<![\w-])(?P<name>'
+                           + '|'.join(field for _, field, *_ in START_STATE)
+                           + r')(?![\w-])(?: (?P<value>\[[^\]]*\])'
+                           rf'(?P<norm> has norm {PLANNED_NUMBER}'
+                           rf'(?:, more than (?P<bound>{PLANNED_NUMBER})(?![\w.]))?)?)?')
 PLANNED_CHOICE = re.compile(r'(?<![\w-])(?P<name>timing|parameterization)'
                             r' (?P<value>' + '|'.join(PROFILES + PLAN_PARAMETERIZATIONS)
                             + r')(?![\w-])')
@@ -277,8 +284,9 @@ def _reworded(args: argparse.Namespace, reason: str) -> str:
     Return the planner's ``reason`` in the command line's words: its flags, values as typed.
 
     The planner names its fields (``max_angle_rate 1.0471975511965976``, in rad/s with
-    --degrees too) and the choices (``timing optimal``); the user typed
-    ``--max-angle-rate 60`` and ``--timing optimal``.
+    --degrees too), the start's motion (``start_angular_velocity [0.0 1.0471975511965976
+    0.0]``) and the choices (``timing optimal``); the user typed ``--max-angle-rate 60``,
+    ``--start-rate 0 60 0`` and ``--timing optimal``.
     """
     def flag(match) -> str:
         name = PLANNED_FLAGS[match.group('name')]
@@ -287,7 +295,22 @@ def _reworded(args: argparse.Namespace, reason: str) -> str:
             return name  # a field spoken of, not its value: ``needs max_x > 0``
         return f'{name} {0.0 if typed is None else typed:g}'
 
-    text = PLANNED_NAME.sub(flag, reason)
+    def start(match) -> str:
+        name = next(flag for flag, field, *_ in START_STATE if field == match.group('name'))
+        typed = getattr(args, _dest(name), None)
+        if match.group('value') is None or typed is None:
+            return name
+        text = f'{name} {shown(typed)}'
+        if match.group('norm') is not None:
+            # The norm of the numbers typed, so in deg/s with --degrees, as is the bound.
+            text += f' has norm {math.hypot(*typed):.6g}'
+            if match.group('bound') is not None:
+                bound = float(match.group('bound'))
+                text += f', more than {math.degrees(bound) if args.degrees else bound:g}'
+        return text
+
+    text = PLANNED_START.sub(start, reason)
+    text = PLANNED_NAME.sub(flag, text)
     text = PLANNED_CHOICE.sub(lambda m: f"--{m.group('name')} {m.group('value')}", text)
     # 'duration' is a word of the reasons too ('needs a duration of'): only as their first.
     words = text.split(' ', 2)
@@ -452,6 +475,7 @@ def run_compare(args: argparse.Namespace) -> Output:
 def run_path(args: argparse.Namespace) -> Output:
     """Sample one candidate path, as CSV or JSON."""
     samples = _samples(args)
+    state = start_state(args)
     sequence = euler_sequence(args)
     if args.parameterization not in SEQUENCES:
         for flag in ('transition', 'combination'):
@@ -475,18 +499,29 @@ def run_path(args: argparse.Namespace) -> Output:
     result = _planned(args, _request(args, matrices, times, args.parameterization, samples,
                                      duration, limits, tolerance,
                                      combination=args.combination,
-                                     transition=args.transition, timing=args.timing))
-    if result.comparison is None:  # through waypoints or knot times, or the spline
-        figure = None if args.plot is None else plots.through_figure(
-            {args.parameterization: result}, np.stack(matrices), args.degrees)
-        text = formats.to_json(formats.through_document(result, args.degrees)) \
-            if args.format == 'json' else formats.path_csv(result, args.degrees)
-        return Output(text, figure, warnings)
-    candidate = result.comparison.select(args.transition, args.combination)
-    figure = None if args.plot is None else \
-        plots.path_figure(result, candidate, args.degrees)
-    text = formats.to_json(formats.path_document(result, candidate, args.degrees)) \
-        if args.format == 'json' else formats.path_csv(result, args.degrees)
+                                     transition=args.transition, timing=args.timing,
+                                     **state))
+    candidate = None if result.comparison is None else \
+        result.comparison.select(args.transition, args.combination)
+    if args.plot is None:
+        figure = None
+    elif any(np.any(rate) for rate in state.values()):
+        # A moving start bends the path off the line it would follow from rest, which the
+        # other figures measure it against; this one draws the samples themselves.
+        figure = plots.moving_start_figure(result, matrices[-1], args.degrees)
+    elif candidate is None:  # through waypoints or knot times, or the spline
+        figure = plots.through_figure({args.parameterization: result}, np.stack(matrices),
+                                      args.degrees)
+    else:
+        figure = plots.path_figure(result, candidate, args.degrees)
+    if args.format == 'csv':
+        text = formats.path_csv(result, args.degrees)
+    elif candidate is not None:
+        text = formats.to_json(formats.path_document(result, candidate, args.degrees))
+    elif 'waypoints' in dict(result.report):
+        text = formats.to_json(formats.through_document(result, args.degrees))
+    else:  # from a moving start between two orientations: no candidate, no waypoints
+        text = formats.to_json(formats.moving_document(result, args.degrees))
     return Output(text, figure, warnings)
 
 
@@ -612,6 +647,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help='csv (a header row, then one row per sample) or json; default csv')
     _lock_tolerance(sub)
     _timing_options(sub, compare=False)
+    add_start_state(sub)
     _common(sub, plot=True)
     sub.set_defaults(run=run_path)
 

@@ -162,6 +162,38 @@ def through_figure(results, waypoints: np.ndarray, degrees: bool = False):
     return figure
 
 
+def moving_start_figure(result: Plan, goal: np.ndarray, degrees: bool = False):
+    """
+    Plot a plan from a moving start over its time tau: the angle to the goal, omega, |alpha|.
+
+    ``goal`` is the rotation matrix (3, 3) it ends at; dotted lines mark the knot times of
+    any waypoints between.  The plan's first sample is the start's motion and its last is at
+    rest at the goal, which the panels show at their ends.
+    """
+    scale, unit = (180.0 / np.pi, 'deg') if degrees else (1.0, 'rad')
+    figure = _figure(8.0, 9.0)
+    remaining, velocity, acceleration = figure.subplots(3, 1, sharex=True)
+    tau = result.tau
+    matrices = matrix_from_quaternion(result.quaternions)
+    remaining.plot(tau, scale * relative_angle(matrices, goal), color='tab:red')
+    remaining.set(ylabel=f'angle to the goal ({unit})',
+                  title=f'{dict(result.report)["parameterization"]} from a moving start,'
+                  f' timing {dict(result.report)["timing"]}, T = {result.duration:.4g} s')
+    for k, name in enumerate('xyz'):
+        velocity.plot(tau, scale * result.angular_velocity[:, k], label=f'omega_{name}')
+    velocity.plot(tau, scale * np.linalg.norm(result.angular_velocity, axis=-1), color='k',
+                  label='|omega|')
+    velocity.set(ylabel=f'omega, fixed frame ({unit}/s)')
+    velocity.legend(loc='best')
+    acceleration.plot(tau, scale * np.linalg.norm(result.angular_acceleration, axis=-1),
+                      color='tab:purple')
+    acceleration.set(xlabel='tau (s)', ylabel=f'|alpha| ({unit}/s^2)')
+    for axes in (remaining, velocity, acceleration):
+        for knot in result.knots[1:-1]:
+            axes.axvline(knot, color='0.6', linewidth=0.8, linestyle=':')
+    return figure
+
+
 def study_figure(study: Study):
     """Plot one box of the best candidate's D per parameterization."""
     figure = _figure(11.0, 5.0)

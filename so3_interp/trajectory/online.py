@@ -735,6 +735,10 @@ def _sample(motion: Moving, t: np.ndarray, limits: np.ndarray) -> Sampled:
     n = t.size
     peaks = np.array([math.sqrt(float(np.max(np.einsum('ij,ij->i', rate, rate))))
                       if rate is not None else 0.0 for rate in (omega, alpha, third)])
+    if motion.geodesic and jerk:
+        # On the geodesic omega is the main axis's speed, and the jerk its own, exactly:
+        # the differences would only add their rounding.
+        peaks[2] = float(np.max(np.abs(motion.axes[0].j)))
     chart = tuple(state[:n] for state in states)
     speeds = states[1]
     worst = int(np.argmax(np.einsum('ij,ij->i', speeds, speeds)))

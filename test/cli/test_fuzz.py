@@ -2,8 +2,9 @@
 The command line under random and hostile arguments: exit 0 or 2, one error line, no debris.
 
 Command lines are built from the real flags with sensible, extreme (tiny, huge, NaN, inf,
-negative) and odd values and wrong counts, together with random --waypoints files, CSV and
-JSON, good and malformed, written to a fresh directory.  Each runs in process.  Whatever
+negative) and odd values and wrong counts (a moving start's --start-rate and
+--start-acceleration among them), together with random --waypoints files, CSV and JSON, good
+and malformed, written to a fresh directory.  Each runs in process.  Whatever
 it is, the run ends with exit 0 or 2, never a traceback or a warning; on 2 stderr is one
 ``so3-interp: error:`` line and no file has been created or changed; on 0 stderr holds only
 warning lines.  The examples are the project's derandomized hypothesis profile, bounded
@@ -251,7 +252,9 @@ def command_lines(draw, file) -> list:
                   draw(option('--transition', st.sampled_from(TRANSITIONS + ('best',)), 5)),
                   draw(option('--combination', st.sampled_from(COMBINATIONS + ('best',)), 5)),
                   draw(option('--format', mostly(st.sampled_from(['csv', 'json']),
-                                                 st.just('xml'), 20)))]
+                                                 st.just('xml'), 20))),
+                  draw(option('--start-rate', values(3, -100.0, 100.0), 6)),
+                  draw(option('--start-acceleration', values(3, -100.0, 100.0), 8))]
     groups.append(draw(outputs()))
     return [command] + [arg for group in draw(st.permutations(groups)) for arg in group]
 
@@ -375,7 +378,7 @@ limit = mostly(st.one_of(st.sampled_from(['0', '30', '90', '180', '720']),
 @st.composite
 def timed_command_lines(draw) -> list:
     """Draw a path or compare with real ends, a --timing and limits, mostly sensible."""
-    kind = draw(st.sampled_from(['path', 'path', 'compare', 'compare through']))
+    kind = draw(st.sampled_from(['path', 'path', 'compare', 'compare through', 'moving start']))
     sequence = draw(st.sampled_from(SEQUENCES))
     angles = st.lists(st.floats(-180.0, 180.0).map(repr), min_size=3, max_size=3)
     argv = ['--start', *draw(angles), '--goal', *draw(angles), '--degrees']
@@ -383,6 +386,8 @@ def timed_command_lines(draw) -> list:
         draw(st.sampled_from([0, 0, 1]))
     for _ in range(waypoints):
         argv += ['--via', *draw(angles)]
+    if kind == 'moving start':
+        return moving_start(draw, sequence, argv)
     argv += ['--samples', '12', '--timing', draw(st.sampled_from(PROFILES + ('optimal',) * 3))]
     for flag, _ in LIMIT_PEAKS:
         argv += draw(option(flag, limit, 2))
@@ -392,6 +397,21 @@ def timed_command_lines(draw) -> list:
         return ['path', '--parameterization', name, '--sequence', sequence, '--format',
                 'json', *argv]
     return ['compare', '--sequence', sequence, '--json', *argv]
+
+
+def moving_start(draw, sequence: str, argv: list) -> list:
+    """Draw a path from a moving start after the ends ``argv``: mostly one it can take."""
+    # The only timing and parameterizations that start moving, and the acceleration limit
+    # optimal needs, so that most runs reach the plan; the motion is in deg/s and deg/s^2.
+    motion = st.lists(st.floats(-20.0, 20.0).map(repr), min_size=3, max_size=3)
+    argv = [*argv, '--samples', '12', '--timing', 'optimal', '--max-angular-acceleration',
+            draw(mostly(st.floats(30.0, 720.0).map(repr), limit, 4)),
+            *draw(option('--max-angular-velocity', limit, 2)),
+            *draw(option('--max-angular-jerk', limit, 4)),
+            '--start-rate', *draw(mostly(motion, values(3), 3)),
+            *draw(option('--start-acceleration', mostly(motion, values(3), 4), 2))]
+    return ['path', '--parameterization', draw(st.sampled_from(['geodesic', 'spline'])),
+            '--sequence', sequence, '--format', 'json', *argv]
 
 
 def _value(argv: list, flag: str) -> float:
@@ -423,6 +443,11 @@ def test_random_timings_and_limits_hold_the_limits():
         document = json.loads(printed[0])
         if argv[0] == 'path':
             _within(document, argv, argv[2] in SEQUENCES)
+            if '--start-rate' in argv:  # served: the path leaves with it
+                at = argv.index('--start-rate') + 1
+                given = [float(v) for v in argv[at:at + 3]]
+                assert np.allclose(document['rows'][0]['omega'], given, rtol=1e-9,
+                                   atol=1e-9), argv
         elif 'parameterizations' in document:
             for name, row in document['parameterizations'].items():
                 if name != 'spline' or document['timing'] == 'optimal':
@@ -437,6 +462,7 @@ def test_random_timings_and_limits_hold_the_limits():
             assert document['tied_fastest'][0] == fastest
 
     run()
-    for word in TIMING_WORDS:
+    # A moving start (issue 24) must both be served and be refused as well.
+    for word in TIMING_WORDS + ('--start-rate',):
         reasons = [reason for argv, reason in outcomes if word in argv]
         assert reasons.count('') >= 5 and len(reasons) - reasons.count('') >= 5, word
