@@ -6,7 +6,8 @@ Built on :mod:`so3_interp.comparison`.  ``timing`` (the profiles s(tau) ``linear
 acceleration, jerk and joint limits), ``optimal`` (the time-optimal law s(tau) of any path
 under those limits), ``rates`` (the analytic omega and alpha of every kind of path, fixed
 frame), ``spline`` (the C2 cubic spline on SO(3) through K >= 2 waypoints, as scipy's) and
-``through`` (a piecewise path or the spline through waypoints in time).
+``through`` (a piecewise path or the spline through waypoints in time) and ``online`` (the
+motion from a moving start to rest at a goal, in the rotation-vector chart at the start).
 """
 
 from .optimal import Limits, optimal_law, seven_phase

@@ -253,8 +253,8 @@ def command_lines(draw, file) -> list:
                   draw(option('--combination', st.sampled_from(COMBINATIONS + ('best',)), 5)),
                   draw(option('--format', mostly(st.sampled_from(['csv', 'json']),
                                                  st.just('xml'), 20))),
-                  draw(option('--start-rate', values(3, -100.0, 100.0), 6)),
-                  draw(option('--start-acceleration', values(3, -100.0, 100.0), 8))]
+                  draw(option('--start-rate', values(3, -100.0, 100.0), 25)),
+                  draw(option('--start-acceleration', values(3, -100.0, 100.0), 30))]
     groups.append(draw(outputs()))
     return [command] + [arg for group in draw(st.permutations(groups)) for arg in group]
 
