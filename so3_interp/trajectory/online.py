@@ -331,9 +331,7 @@ def _axis(state: Tuple[float, float, float], pieces, levels: Optional[List[float
         vs.append(v)
         accs.append(a)
         js.append(j)
-        p += h * (v + h * (a / 2 + h * j / 6))
-        v += h * (a + h * j / 2)
-        a += h * j
+        p, v, a = _advance((p, v, a), ((h, j),))
         t.append(t[-1] + h)
     if not ps:  # still, at its target
         return Axis(np.array([0.0, 0.0]), np.array([target]), *np.zeros((3, 1)))
@@ -412,10 +410,6 @@ class Moving:
         """Return each axis's position, velocity and acceleration (N, 3) at ``tau`` (N,)."""
         states = [axis(tau) for axis in self.axes]
         return tuple(np.stack([state[k] for state in states], axis=-1) for k in range(3))
-
-    def quaternions(self, tau: np.ndarray) -> np.ndarray:
-        """Return the orientations (N, 4) at ``tau``, from R_0's sign on without jumps."""
-        return _orientations(self.start, self.states(tau)[0] @ self.frame.T)
 
     def rates(self, tau: np.ndarray, jerk: bool = False):
         """

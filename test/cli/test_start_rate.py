@@ -13,6 +13,7 @@ from scipy.spatial.transform import Rotation
 from so3_interp import plan, PlanRequest
 from so3_interp.cli import main as cli
 from so3_interp.cli import plots
+from test_limits_options import ok, refused as refused_line
 
 #: A quarter turn about z, leaving the start about y: the start's motion is off the geodesic.
 ENDS = ('--sequence', 'ZYZ', '--start', '0', '0', '0', '--goal', '90', '0', '0')
@@ -23,25 +24,9 @@ VIA = ('--via', '45', '30', '0')
 PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
 
 
-def run(capsys, *argv):
-    code = cli.main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def ok(capsys, *argv) -> str:
-    code, out, err = run(capsys, *argv)
-    assert code == 0 and err == '', err
-    return out
-
-
 def refused(capsys, *argv) -> str:
-    """Return the one error line of a refused run: exit 2, nothing on stdout, no traceback."""
-    code, out, err = run(capsys, *argv)
-    assert code == 2 and out == '', (code, err)
-    assert err.startswith('so3-interp: error: ') and err.count('\n') == 1, err
-    assert 'internal error' not in err and 'Traceback' not in err
-    return err[len('so3-interp: error: '):].rstrip('\n')
+    """Return the reason of a refused run (one error line, exit 2, nothing on stdout)."""
+    return refused_line(capsys, *argv)[len('so3-interp: error: '):].rstrip('\n')
 
 
 def columns(text: str) -> dict:
