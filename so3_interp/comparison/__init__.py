@@ -6,7 +6,8 @@ Built on :mod:`so3_interp.paths`.  ``candidates`` (the 32-candidate table of an 
 parameterizations, and the best of them), ``lock_search`` (the best member of a gimbal-locked
 end's one-parameter family, per combination), and ``near_lock`` (an end within
 ``lock_tolerance`` of a lock is handled as locked), and ``piecewise`` (the best piecewise line
-through K >= 2 waypoints, the Euler choice by dynamic programming over the waypoints' sets).
+through K >= 2 waypoints, the Euler choice by dynamic programming over the waypoints' sets,
+its segments compared together by ``batched``).
 """
 
 from .candidates import Candidate, compare, Comparison, PARAMETERIZATIONS

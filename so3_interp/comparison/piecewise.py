@@ -2,7 +2,8 @@
 The best piecewise straight line of a parameterization through K >= 2 waypoints.
 
 Segment k, from waypoint k to k + 1, is compared on its own grid t = i / n_k, i = 0 ... n_k
-(:func:`so3_interp.comparison.candidates.compare_rotations`), and the path's total D is the
+(:func:`so3_interp.comparison.candidates.compare_rotations`; an Euler sequence's segments
+together, :mod:`so3_interp.comparison.batched`), and the path's total D is the
 sum of its segments' totals, so with K = 2 it is :func:`so3_interp.comparison.candidates.compare`
 with N = n_0 + 1 samples.  Interior knots are samples of both segments and count in both
 totals; their d is 0 to rounding, as the lines and the geodesics pass through the waypoints.
@@ -36,10 +37,10 @@ from typing import List, Optional, Tuple, Union
 
 import numpy as np
 
-from .candidates import (Candidate, compare_rotations, Comparison, MAX_SAMPLES,
-                         PARAMETERIZATIONS, TIE_TOL)
+from .batched import compare_segments
+from .candidates import Candidate, Comparison, MAX_SAMPLES, PARAMETERIZATIONS, TIE_TOL
 from .near_lock import check_lock_tolerance, LOCK_TOLERANCE
-from ..paths.geodesic import sample_times
+from ..paths.geodesic import geodesic_path
 from ..paths.lines import COMBINATIONS, GOAL_ROWS, START_ROWS, TRANSITIONS
 from ..paths.metrics import NORMS
 from ..paths.waypoints import check_counts, check_waypoints, segment_parameters
@@ -112,6 +113,8 @@ class Piecewise:
             steps = np.stack([line.step for line in self.segments])
             angles = starts[segment] + s[:, None] * steps[segment]
             return angles, euler_to_matrix(angles, self.parameterization, self.extrinsic)
+        if self.parameterization == 'geodesic':  # not sampled by the comparisons
+            return None, _geodesics(self.comparisons, self.counts)
         parts = [c.path(line)[1] for c, line in zip(self.comparisons, self.segments)]
         return None, np.concatenate([part[:-1] for part in parts] + [parts[-1][-1:]])
 
@@ -149,9 +152,8 @@ def best_piecewise(matrices, parameterization: str, counts, norm: str = '1',
         raise ValueError(f'transition {transition} switches solution sets within each segment,'
                          f' so the angles would jump at every interior waypoint; with'
                          f' {len(matrices)} waypoints use 1A1B, 2A2B or best')
-    comparisons = tuple(compare_rotations(a, b, parameterization, sample_times(n + 1), norm,
-                                          extrinsic, lock_tolerance)
-                        for a, b, n in zip(matrices[:-1], matrices[1:], counts))
+    comparisons = compare_segments(matrices, parameterization, counts, norm, extrinsic,
+                                   lock_tolerance)
     common = {'parameterization': parameterization, 'norm': norm, 'extrinsic': extrinsic,
               'counts': counts, 'comparisons': comparisons}
     if parameterization not in SEQUENCES:
@@ -172,6 +174,27 @@ def best_piecewise(matrices, parameterization: str, counts, norm: str = '1',
                      sets=tuple('locked' if lock else s + 1 for s, lock in zip(sets, locked)))
 
 
+def _geodesics(comparisons: Tuple[Comparison, ...], counts: np.ndarray) -> np.ndarray:
+    """
+    Sample each segment's geodesic on the global grid of ``counts``: (N, 3, 3).
+
+    Segments with the same count are sampled in one call: through many waypoints they are
+    short, and one call each would cost numpy's overhead many times over their samples.
+    """
+    first = np.concatenate([[0], np.cumsum(counts)])  # each segment's first sample
+    out = np.empty((int(first[-1]) + 1, 3, 3))
+    for n in np.unique(counts):
+        group = np.flatnonzero(counts == n)
+        paths = geodesic_path(np.stack([comparisons[k].start for k in group]),
+                              np.stack([comparisons[k].rotation_vector for k in group]),
+                              comparisons[group[0]].t)
+        # Each segment's last sample is the next one's first: kept only for the last.
+        out[first[group][:, None] + np.arange(int(n))] = paths[:, :-1]
+        if group[-1] == len(counts) - 1:
+            out[-1] = paths[-1, -1]
+    return out
+
+
 def _choose(costs: np.ndarray) -> List[Tuple[int, int]]:
     """
     Return the (transition, combination) indices of each segment of the best path.
@@ -181,21 +204,32 @@ def _choose(costs: np.ndarray) -> List[Tuple[int, int]]:
     forwards, each segment takes its first choice in table order (from the set the path
     is in) that the rest can still complete within TIE_TOL of the optimum.
     """
-    rows = np.min(costs, axis=-1).reshape(-1, 2, 2)  # [k, set at k, set at k + 1]
-    rest = np.zeros((len(costs) + 1, 2))
-    for k in range(len(costs) - 1, -1, -1):
-        rest[k] = np.min(rows[k] + rest[k + 1], axis=1)
-    best = float(np.min(rest[0]))
+    # In Python floats, the same sums as numpy's: a few numbers per waypoint, where numpy's
+    # cost per call would be most of the plan's through a thousand waypoints.
+    rows = np.min(costs, axis=-1).tolist()  # [k][transition]
+    rest = [[0.0, 0.0]]  # from the last waypoint back, per set at k
+    for row in reversed(rows):
+        after = rest[-1]
+        rest.append([min(row[2 * here] + after[0], row[2 * here + 1] + after[1])
+                     for here in (0, 1)])
+    rest.reverse()
+    best = min(rest[0])
     budget = best + TIE_TOL * max(1.0, best)
     picks, spent, here = [], 0.0, None
-    for k, table in enumerate(costs):
-        through = spent + table + rest[k + 1][GOAL_ROWS][:, None]
-        if here is not None:
-            through[START_ROWS != here] = np.inf
-        row, column = divmod(int(np.argmax(through.ravel() <= budget)), len(COMBINATIONS))
-        picks.append((row, column))
-        spent += table[row, column]
-        here = GOAL_ROWS[row]
+    for k, table in enumerate(costs.tolist()):
+        pick = (0, 0)  # what the first of no match would be
+        for row, values in enumerate(table):
+            if here is not None and START_ROWS[row] != here:
+                continue
+            after = rest[k + 1][GOAL_ROWS[row]]
+            column = next((c for c, v in enumerate(values) if spent + v + after <= budget),
+                          None)
+            if column is not None:
+                pick = (row, column)
+                break
+        picks.append(pick)
+        spent += table[pick[0]][pick[1]]
+        here = GOAL_ROWS[pick[0]]
     return picks
 
 
