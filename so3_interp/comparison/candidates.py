@@ -10,20 +10,20 @@ the four transitions share those lines.  The other parameterizations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+import math
 from typing import Optional, Tuple
 
 import numpy as np
 
 from .lock_search import locked_candidates
-from .near_lock import check_lock_tolerance, LOCK_TOLERANCE, snap_to_lock
-from ..paths.geodesic import (geodesic_path, is_antipodal, MAX_SAMPLES,
+from .near_lock import check_lock_tolerance, LOCK_TOLERANCE, snap_ends
+from ..paths.geodesic import (geodesic_entries, geodesic_path, is_antipodal, MAX_SAMPLES,
                               relative_rotation_vector, sample_times)
-from ..paths.lines import (COMBINATIONS, euler_line, measure_euler_lines, quaternion_line,
-                           rotation_vector_line, shared_lines, steps, transition_boundaries,
-                           TRANSITIONS)
+from ..paths.lines import (candidate_lines, COMBINATIONS, euler_line, measure_euler_lines,
+                           quaternion_line, rotation_vector_line, TRANSITIONS)
 from ..paths.metrics import distance, NORMS, path_length
 from ..rotations.euler import GimbalLock, solve_euler
-from ..rotations.matrices import check_rotation
+from ..rotations.matrices import check_rotation, from_entries
 from ..rotations.sequences import SEQUENCES
 from ..rotations.validation import choice, integer
 
@@ -32,6 +32,10 @@ PARAMETERIZATIONS = SEQUENCES + ('geodesic', 'rotation_vector', 'quaternion')
 #: same path, written with the other solution sets, equal up to rounding.
 TIE_TOL = 1e-9
 LABELS = tuple((tr, co) for tr in TRANSITIONS for co in COMBINATIONS)
+#: The candidates' indices in table order that select(transition, combination) picks from.
+POOLS = {(tr, co): np.array([k for k, label in enumerate(LABELS)
+                             if tr in ('best', label[0]) and co in ('best', label[1])])
+         for tr in TRANSITIONS + ('best',) for co in COMBINATIONS + ('best',)}
 
 
 def tied_best(totals) -> np.ndarray:
@@ -41,7 +45,7 @@ def tied_best(totals) -> np.ndarray:
     The first marked one, ``np.argmax`` of the mask, is the best: ties go to table order.
     """
     totals = np.asarray(totals, dtype=np.float64)
-    lowest = np.min(totals, axis=-1, keepdims=True)
+    lowest = np.minimum.reduce(totals, axis=-1, keepdims=True)
     return totals <= lowest + TIE_TOL * np.maximum(1.0, lowest)
 
 
@@ -64,12 +68,13 @@ class Candidate:
     @property
     def max(self) -> float:  # noqa: A003 - the report's own word, as total and mean
         """Return the largest d(t_i)."""
-        return float(np.max(self.distances))
+        return float(self.distances.max())
 
     @property
     def mean(self) -> float:
         """Return the mean of d(t_i)."""
-        return float(np.mean(self.distances))
+        # np.mean's own sum and division, without its wrapper's cost: the same bits.
+        return self.total / self.distances.size
 
     @property
     def label(self) -> str:
@@ -112,9 +117,41 @@ class Comparison:
     def candidates(self) -> Tuple[Candidate, ...]:
         """Every candidate in table order (TRANSITIONS x COMBINATIONS), built on first use."""
         if self.starts is None:
-            return (Candidate(None, None, None, None, self.distances[0], self.lengths[0]),)
-        return tuple(Candidate(tr, co, a, step, d, length) for (tr, co), a, step, d, length
-                     in zip(LABELS, self.starts, self.steps, self.distances, self.lengths))
+            return (self._candidate(0),)
+        # The report reads all 32: built in one pass over the rows, keeping select()'s.
+        made = [_with_total(Candidate(tr, co, a, step, d, length), total)
+                for (tr, co), a, step, d, length, total
+                in zip(LABELS, self.starts, self.steps, self.distances, self.lengths, self.totals)]
+        for k, chosen in self._built.items():
+            made[k] = chosen
+        self._built.update(enumerate(made))
+        return tuple(made)
+
+    @cached_property
+    def totals(self) -> Tuple[float, ...]:
+        """Each candidate's total D in table order, as its ``total`` has it."""
+        return tuple(self._totals.tolist())
+
+    @cached_property
+    def _totals(self) -> np.ndarray:
+        # One reduction for all: each row sums as np.sum of that row alone, to the bit.
+        return np.sum(self.distances, axis=-1)
+
+    @cached_property
+    def _built(self) -> dict:
+        return {}
+
+    def _candidate(self, k: int) -> Candidate:
+        """Return candidate ``k`` in table order, built once: select() needs only the one."""
+        built = self._built.get(k)
+        if built is None:
+            if self.starts is None:
+                built = Candidate(None, None, None, None, self.distances[0], self.lengths[0])
+            else:
+                built = Candidate(*LABELS[k], self.starts[k], self.steps[k], self.distances[k],
+                                  self.lengths[k])
+            self._built[k] = built = _with_total(built, self.totals[k])
+        return built
 
     @property
     def samples(self) -> int:
@@ -126,7 +163,7 @@ class Comparison:
         """Totals D as a (4, 8) array, rows TRANSITIONS, columns COMBINATIONS (Euler only)."""
         if self.start_sets is None:
             return None
-        return np.array([c.total for c in self.candidates]).reshape(4, 8)
+        return np.array(self._totals).reshape(4, 8)
 
     @property
     def best(self) -> Candidate:
@@ -136,13 +173,11 @@ class Comparison:
     def select(self, transition: str = 'best', combination: str = 'best') -> Candidate:
         """Return the named candidate, or the best of those matching where a name is ``"best"``."""
         if self.start_sets is None:
-            return self.candidates[0]
+            return self._candidate(0)
         choice(transition, 'transition', TRANSITIONS + ('best',))
         choice(combination, 'combination', COMBINATIONS + ('best',))
-        pool = [c for c in self.candidates
-                if transition in ('best', c.transition)
-                and combination in ('best', c.combination)]
-        return pool[int(np.argmax(tied_best([c.total for c in pool])))]
+        pool = POOLS[transition, combination]
+        return self._candidate(int(pool[tied_best(self._totals[pool]).argmax()]))
 
     def reference(self) -> np.ndarray:
         """Sample the geodesic (N, 3, 3), against which every candidate is measured."""
@@ -170,6 +205,13 @@ class Comparison:
         return None, self._line_path
 
 
+def _with_total(candidate: Candidate, total: float) -> Candidate:
+    """Return ``candidate`` with its total, from the one reduction of all, already cached."""
+    # Where cached_property keeps Candidate.total; it is the value the property computes.
+    candidate.__dict__['total'] = total
+    return candidate
+
+
 def straight_line(parameterization: str, start: np.ndarray, goal: np.ndarray,
                   t: np.ndarray) -> np.ndarray:
     """Return the matrices along the straight line of ``rotation_vector`` or ``quaternion``."""
@@ -193,28 +235,37 @@ def _candidates(start, goal, sequence, t, norm, extrinsic, rotation_vector=None,
                 lengths=False):
     """Return sets, locks, then euler_candidates' results, then lengths (..., 4, 8) or None."""
     # One solve for both ends; indexing as below gives the types a solve of one end gives.
-    both, lock = solve_euler(np.stack(np.broadcast_arrays(start, goal)), sequence, extrinsic)
-    sets = [both[0], both[1]]
-    locks = [GimbalLock(lock.singular[e], *(part[e, ...] for part in lock[1:])) for e in (0, 1)]
+    both = (np.array((start, goal)) if np.shape(start) == np.shape(goal)
+            else np.stack(np.broadcast_arrays(start, goal)))
     if rotation_vector is None:
         rotation_vector = relative_rotation_vector(start, goal)
+    return _solved_candidates(start, solve_euler(both, sequence, extrinsic), sequence, t, norm,
+                              extrinsic, rotation_vector, lengths)
+
+
+def _solved_candidates(start, solved, sequence, t, norm, extrinsic, rotation_vector, lengths,
+                       reference=None):
+    """Do :func:`_candidates` from ``solve_euler`` of the ends stacked (2, ..., 3, 3)."""
+    both, lock = solved
+    sets = [both[0], both[1]]
+    locks = [GimbalLock(lock.singular[e], *(part[e, ...] for part in lock[1:])) for e in (0, 1)]
     lead = rotation_vector.shape[:-1]
-    origin = np.broadcast_to(start, lead + (3, 3))
-    a, b = transition_boundaries(sets[0], sets[1])
-    step = steps(a, b)
-    a = np.array(a)
-    locked = np.broadcast_to(locks[0].singular | locks[1].singular, lead)
-    if locked.all():  # the lock search measures its own lines; these would go unused
+    origin = start if np.shape(start) == lead + (3, 3) else np.broadcast_to(start, lead + (3, 3))
+    a, step, line_start, line_step, shapes = candidate_lines(sets[0], sets[1])
+    singular = locks[0].singular | locks[1].singular
+    locked = np.count_nonzero(singular)
+    if locked == np.size(singular):  # the lock search measures its own lines; these go unused
         d, length = np.empty(lead + (4, 8, t.size)), np.empty(lead + (4, 8))
     else:
-        line_start, line_step, shapes = shared_lines(a, step)
         d, length = measure_euler_lines(line_start, line_step, t, sequence, extrinsic,
-                                        (origin, rotation_vector), norm, lengths, shapes)
+                                        (origin, rotation_vector), norm, lengths, shapes,
+                                        reference)
         d = d.reshape(lead + (4, 8, t.size))
         if lengths:
             length = length.reshape(lead + (4, 8))
-    # Without a lock, skip np.ndindex: it costs as much as a tenth of a whole comparison.
-    for index in filter(locked.__getitem__, np.ndindex(*lead) if locked.any() else ()):
+    if not locked:
+        return sets, locks, a, step, d, length
+    for index in filter(np.broadcast_to(singular, lead).__getitem__, np.ndindex(*lead)):
         pair_locks = [GimbalLock(*(np.broadcast_to(f, lead)[index] for f in lock))
                       for lock in locks]
         pair_sets = [np.broadcast_to(s, lead + (2, 3))[index] for s in sets]
@@ -237,8 +288,7 @@ def compare(start, goal, parameterization: str, samples: int = 100, norm: str = 
     (:mod:`so3_interp.comparison.near_lock`; ``start_offset`` and ``goal_offset`` say how far
     it moved).
     """
-    start = check_rotation(start, 'start')
-    goal = check_rotation(goal, 'goal')
+    start, goal = _checked_ends(start, goal)
     if start.shape != (3, 3) or goal.shape != (3, 3):
         raise ValueError(f'start and goal must be single (3, 3) matrices, got shapes'
                          f' {start.shape} and {goal.shape}')
@@ -249,36 +299,54 @@ def compare(start, goal, parameterization: str, samples: int = 100, norm: str = 
                              extrinsic, check_lock_tolerance(lock_tolerance))
 
 
+def _checked_ends(start, goal):
+    """Return ``check_rotation`` of the start and of the goal, each named in its errors."""
+    if all(type(end) is np.ndarray and end.dtype == np.float64 and end.shape == (3, 3)
+           for end in (start, goal)):
+        # Checking two matrices costs about what checking one does: one check of both,
+        # and only when that fails, one each to say which is wrong.
+        try:
+            return check_rotation(np.array((start, goal)), 'start and goal')
+        except ValueError:
+            pass
+    return check_rotation(start, 'start'), check_rotation(goal, 'goal')
+
+
 def compare_rotations(start: np.ndarray, goal: np.ndarray, parameterization: str,
                       t: np.ndarray, norm: str, extrinsic: bool = False,
                       lock_tolerance: float = LOCK_TOLERANCE) -> Comparison:
     """Do :func:`compare` for checked rotations (3, 3) and valid options, at the times ``t``."""
     offsets = {}
     if parameterization in SEQUENCES:
-        start, offsets['start_offset'] = snap_to_lock(start, parameterization, extrinsic,
-                                                      lock_tolerance)
-        goal, offsets['goal_offset'] = snap_to_lock(goal, parameterization, extrinsic,
-                                                    lock_tolerance)
+        (start, goal), (offsets['start_offset'], offsets['goal_offset']), solved = snap_ends(
+            start, goal, parameterization, extrinsic, lock_tolerance)
     rotation_vector = relative_rotation_vector(start, goal)
     common = {'parameterization': parameterization, 'norm': norm, 'extrinsic': extrinsic,
               'start': start, 'goal': goal, 't': t, 'rotation_vector': rotation_vector,
-              'geodesic_angle': float(np.linalg.norm(rotation_vector)),
+              # np.linalg.norm's value for one vector, without its cost in a small plan.
+              'geodesic_angle': math.sqrt(float(rotation_vector.dot(rotation_vector))),
               'antipodal': bool(is_antipodal(rotation_vector))}
     if parameterization not in SEQUENCES:
-        reference = geodesic_path(start, rotation_vector, t)
         if parameterization == 'geodesic':
-            # d = ||R - R_geo|| of an array against itself is 0 in every norm, exactly.
-            matrices, distances = reference, np.zeros((1, t.size))
-        else:
-            matrices = straight_line(parameterization, start, goal, t)
-            distances = distance(matrices, reference, norm)[None]
+            # d = ||R - R_geo|| of an array against itself is 0 in every norm, exactly, and
+            # the sampled geodesic is as long as its angle: its matrices are left until asked.
+            return Comparison(start_sets=None, goal_sets=None, start_lock=None,
+                              goal_lock=None, starts=None, steps=None,
+                              distances=np.zeros((1, t.size)),
+                              lengths=(common['geodesic_angle'],), **common)
+        reference = geodesic_path(start, rotation_vector, t)
+        matrices = straight_line(parameterization, start, goal, t)
         return Comparison(start_sets=None, goal_sets=None, start_lock=None, goal_lock=None,
-                          starts=None, steps=None, distances=distances,
+                          starts=None, steps=None, distances=distance(matrices, reference,
+                                                                      norm)[None],
                           lengths=(float(path_length(matrices)),), sampled_reference=reference,
                           sampled_line=matrices, **common)
-    sets, locks, a, step, d, lengths = _candidates(start, goal, parameterization, t, norm,
-                                                   extrinsic, rotation_vector, lengths=True)
+    # The geodesic the candidates are measured against is the reference plan() reads too.
+    reference = geodesic_entries(start, rotation_vector, t)
+    sets, locks, a, step, d, lengths = _solved_candidates(start, solved, parameterization, t,
+                                                          norm, extrinsic, rotation_vector, True,
+                                                          reference)
     return Comparison(start_sets=sets[0], goal_sets=sets[1], start_lock=locks[0],
                       goal_lock=locks[1], starts=a.reshape(32, 3), steps=step.reshape(32, 3),
                       distances=d.reshape(32, -1), lengths=tuple(lengths.ravel().tolist()),
-                      **common, **offsets)
+                      sampled_reference=from_entries(reference), **common, **offsets)

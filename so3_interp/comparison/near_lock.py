@@ -10,11 +10,11 @@ starts or ends that far, at most the tolerance, from the requested orientation.
 """
 
 import math
-from typing import Tuple
+from typing import List, Tuple
 
 import numpy as np
 
-from ..rotations.euler import euler_to_matrix, SINGULAR_TOL, solve_euler
+from ..rotations.euler import euler_to_matrix, GimbalLock, SINGULAR_TOL, solve_euler
 from ..rotations.matrices import relative_angle
 from ..rotations.sequences import parse_sequence
 from ..rotations.validation import Number
@@ -44,13 +44,7 @@ def snap_to_lock(matrix: np.ndarray, sequence: str, extrinsic: bool,
     if bool(lock.singular) or tolerance <= SINGULAR_TOL:
         return matrix, 0.0
     first, middle, third = sets[0]
-    if parse_sequence(sequence).proper:
-        gap = min(middle, math.pi - middle)  # set 1 has middle in [0, pi]
-        locked = 0.0 if middle < 0.5 * math.pi else math.pi
-    else:
-        signed = middle if middle <= math.pi else middle - 2.0 * math.pi
-        gap = 0.5 * math.pi - abs(signed)
-        locked = math.copysign(0.5 * math.pi, signed)
+    gap, locked = _gap(middle, parse_sequence(sequence).proper)
     if gap > tolerance:
         return matrix, 0.0
     # On the lock only first + sign * third matters; of the two signs, the nearer matrix is
@@ -60,3 +54,37 @@ def snap_to_lock(matrix: np.ndarray, sequence: str, extrinsic: bool,
     offsets = relative_angle(candidates, matrix)
     best = int(np.argmin(offsets))
     return candidates[best], float(offsets[best])
+
+
+def _gap(middle: float, proper: bool) -> Tuple[float, float]:
+    """Return the distance of set 1's middle angle (rad) from the nearest lock, and that lock."""
+    if proper:
+        return min(middle, math.pi - middle), 0.0 if middle < 0.5 * math.pi else math.pi
+    signed = middle if middle <= math.pi else middle - 2.0 * math.pi
+    return 0.5 * math.pi - abs(signed), math.copysign(0.5 * math.pi, signed)
+
+
+def snap_ends(start: np.ndarray, goal: np.ndarray, sequence: str, extrinsic: bool,
+              tolerance: float) -> Tuple[List[np.ndarray], List[float],
+                                         Tuple[np.ndarray, GimbalLock]]:
+    """
+    Do :func:`snap_to_lock` for both validated ends (3, 3) of a comparison.
+
+    Return the boundaries, their distances (rad) from the given ones and
+    :func:`so3_interp.rotations.euler.solve_euler` of the boundaries stacked (2, 3, 3): one
+    solve tells whether an end is near a lock at all, and only then is it snapped and are
+    the boundaries solved again.
+    """
+    ends, offsets = [start, goal], [0.0, 0.0]
+    solved = solve_euler(np.array(ends), sequence, extrinsic)
+    if tolerance <= SINGULAR_TOL:
+        return ends, offsets, solved
+    sets, lock = solved
+    proper = parse_sequence(sequence).proper
+    near = [k for k in (0, 1)
+            if not lock.singular[k] and _gap(sets[k, 0, 1], proper)[0] <= tolerance]
+    for k in near:
+        ends[k], offsets[k] = snap_to_lock(ends[k], sequence, extrinsic, tolerance)
+    if near:
+        solved = solve_euler(np.array(ends), sequence, extrinsic)
+    return ends, offsets, solved

@@ -53,6 +53,28 @@ def transition_boundaries(start_sets: np.ndarray, goal_sets: np.ndarray):
     return start, goal
 
 
+def candidate_lines(start_sets: np.ndarray, goal_sets: np.ndarray) -> tuple:
+    """
+    Return starts and steps (..., 4, 8, 3) of the 32 candidates, then :func:`shared_lines`.
+
+    From solution sets (..., 2, 3) of one shape, as :func:`transition_boundaries`,
+    :func:`steps` and :func:`shared_lines` in turn give them, but each angle's two ways are
+    found once per transition instead of once per candidate.
+    """
+    first = start_sets[..., START_ROWS, :]
+    short, long = short_and_long(first, goal_sets[..., GOAL_ROWS, :])
+    lead = first.shape[:-2]
+    starts = np.empty(lead + (4, 8, 3))
+    starts[...] = first[..., None, :]
+    angle_first = (first.ndim - 1,) + tuple(range(first.ndim - 1))
+    line_step = np.empty((3,) + lead + (4, 2))
+    line_step[..., 0] = short.transpose(angle_first)
+    line_step[..., 1] = long.transpose(angle_first)
+    shapes = [lead + way for way in ((4, 2, 1, 1), (4, 1, 2, 1), (4, 1, 1, 2))]
+    return (starts, np.where(LONG_WAY, long[..., None, :], short[..., None, :]),
+            first.transpose(angle_first)[..., None], line_step, shapes)
+
+
 def euler_line(start: np.ndarray, step: np.ndarray, t: np.ndarray, sequence: str,
                extrinsic: bool = False):
     """Angles (..., N, 3), normalized, and matrices (..., N, 3, 3) of start + t * step."""
@@ -78,7 +100,7 @@ def shared_lines(start: np.ndarray, step: np.ndarray):
 
 def measure_euler_lines(start: np.ndarray, step: np.ndarray, t: np.ndarray, sequence: str,
                         extrinsic: bool, geodesic, norm: str, lengths: bool = False,
-                        shapes=None):
+                        shapes=None, reference=None):
     """
     Return distances (..., N) of Euler lines from the geodesic and, if asked, their lengths.
 
@@ -88,16 +110,14 @@ def measure_euler_lines(start: np.ndarray, step: np.ndarray, t: np.ndarray, sequ
     geodesics.  The distances equal those of :func:`euler_line` and
     :func:`so3_interp.paths.metrics.distance`, the lengths
     :func:`so3_interp.paths.metrics.path_length` to rounding; samples go in blocks, so memory
-    grows with the outputs only.
+    grows with the outputs only.  ``reference``, if given, is the geodesics' samples
+    entry-first (9, P, N), as :func:`so3_interp.paths.geodesic.geodesic_entries` gives them.
     """
-    compact = np.broadcast_shapes(start.shape, step.shape)[1:]
-    shapes = shapes or [compact] * 3
-    shape = np.broadcast_shapes(*shapes)
+    shapes = shapes or [np.broadcast_shapes(start.shape, step.shape)[1:]] * 3
     origin, rotation_vector = geodesic
-    spare = (1,) * (len(shape) - rotation_vector.ndim + 1)
+    spare = (1,) * (max(map(len, shapes)) - rotation_vector.ndim + 1)
     samples = t.size
-    d = np.empty(shape + (samples,))
-    length = np.zeros(shape) if lengths else None
+    d = length = None
     per, least, most = BLOCK_SAMPLES
     size = min(max(samples // per, least), most)
     for first in range(0, samples, size):
@@ -107,11 +127,21 @@ def measure_euler_lines(start: np.ndarray, step: np.ndarray, t: np.ndarray, sequ
         lines = normalize_angles(start[..., None] + t[low:stop] * step[..., None])
         angles = [line.reshape(s + (stop - low,)) for line, s in zip(lines, shapes)]
         entries = euler_to_entries(angles, sequence, extrinsic)
-        reference = geodesic_entries(origin, rotation_vector, t[first:stop])
-        reference = reference.reshape(reference.shape[:-1] + spare + reference.shape[-1:])
-        d[..., first:stop] = entries_distance(entries[..., first - low:], reference, norm)
+        if reference is None:
+            block = geodesic_entries(origin, rotation_vector, t[first:stop])
+        else:
+            block = reference[..., first:stop]
+        block = block.reshape(block.shape[:-1] + spare + block.shape[-1:])
+        distances = entries_distance(entries[..., first - low:], block, norm)
+        part = entries_path_length(entries) if lengths else None
+        if stop == samples and not first:  # one block, the usual case: nothing to gather
+            return distances, part
+        if d is None:
+            d = np.empty(distances.shape[:-1] + (samples,))
+            length = np.zeros(distances.shape[:-1]) if lengths else None
+        d[..., first:stop] = distances
         if lengths:
-            length += entries_path_length(entries)
+            length += part
     return d, length
 
 

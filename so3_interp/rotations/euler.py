@@ -26,7 +26,8 @@ SINGULAR_TOL = 1e-13
 def normalize_angles(angles) -> np.ndarray:
     """Wrap angles into [0, 2 pi) (the thesis's normalization), exactly 0 instead of 2 pi."""
     wrapped = np.mod(angles, TWO_PI)
-    return np.where(wrapped >= TWO_PI, wrapped - TWO_PI, wrapped)
+    # np.mod rounds a tiny negative angle up to 2 pi itself (never beyond): that is 0.
+    return np.where(wrapped >= TWO_PI, 0.0, wrapped)
 
 
 def _resolve(sequence: str, extrinsic: bool) -> Sequence:
@@ -48,32 +49,32 @@ def _canonical_matrix(cos, sin, proper: bool, out) -> None:
     ``cos`` and ``sin`` hold the three angles' arrays, which may broadcast (lines sharing an
     angle share its cosine); ``out`` holds nine arrays of the full shape.  Each entry is
     evaluated in the order of its plain formula, e.g. ca cc - (sa cb) sc, so the bits do not
-    depend on the sharing; -(x + y) equals -x - y exactly.
+    depend on the sharing; -(x + y) equals -x - y and -(x y) equals (-x) y exactly, so a
+    negated entry negates a shared factor instead of all its products.
     """
     ca, cb, cc = cos
     sa, sb, sc = sin
     mul = np.multiply
     scratch = np.empty_like(out[0])
     if proper:
-        sacb, cacb = sa * cb, ca * cb
+        sacb, cacb, minus_ca = sa * cb, ca * cb, -ca
         np.copyto(out[0], cb)
         mul(sb, sc, out=out[1])
         mul(sb, cc, out=out[2])
         mul(sa, sb, out=out[3])
         np.subtract(mul(ca, cc, out=out[4]), mul(sacb, sc, out=scratch), out=out[4])
-        np.add(mul(ca, sc, out=out[5]), mul(sacb, cc, out=scratch), out=out[5])
-        np.negative(out[5], out=out[5])
-        np.negative(mul(ca, sb, out=out[6]), out=out[6])
+        np.subtract(mul(minus_ca, sc, out=out[5]), mul(sacb, cc, out=scratch), out=out[5])
+        mul(minus_ca, sb, out=out[6])
         np.add(mul(sa, cc, out=out[7]), mul(cacb, sc, out=scratch), out=out[7])
         np.subtract(mul(cacb, cc, out=out[8]), mul(sa, sc, out=scratch), out=out[8])
         return
-    sasb, casb = sa * sb, ca * sb
+    sasb, casb, minus_cb = sa * sb, ca * sb, -cb
     mul(cb, cc, out=out[0])
-    np.negative(mul(cb, sc, out=out[1]), out=out[1])
+    mul(minus_cb, sc, out=out[1])
     np.copyto(out[2], sb)
     np.add(mul(ca, sc, out=out[3]), mul(sasb, cc, out=scratch), out=out[3])
     np.subtract(mul(ca, cc, out=out[4]), mul(sasb, sc, out=scratch), out=out[4])
-    np.negative(mul(sa, cb, out=out[5]), out=out[5])
+    mul(sa, minus_cb, out=out[5])
     np.subtract(mul(sa, sc, out=out[6]), mul(casb, cc, out=scratch), out=out[6])
     np.add(mul(sa, cc, out=out[7]), mul(casb, sc, out=scratch), out=out[7])
     mul(ca, cb, out=out[8])
@@ -90,7 +91,7 @@ def euler_to_entries(angles, sequence: str, extrinsic: bool = False) -> np.ndarr
     seq = _resolve(sequence, extrinsic)
     if extrinsic:
         angles = angles[::-1]
-    signed = [seq.sign * angle for angle in angles]
+    signed = [-angle for angle in angles] if seq.sign < 0 else angles
     out = np.empty((9,) + np.broadcast_shapes(*(angle.shape for angle in angles)))
     _canonical_matrix([np.cos(x) for x in signed], [np.sin(x) for x in signed], seq.proper,
                       [out[k, ...] for k in _FLAT_INDEX[seq.name]])
@@ -100,66 +101,78 @@ def euler_to_entries(angles, sequence: str, extrinsic: bool = False) -> np.ndarr
 def euler_to_matrix(angles, sequence: str, extrinsic: bool = False) -> np.ndarray:
     """Rotation matrices (..., 3, 3) for angle triples (..., 3) in radians."""
     angles = as_float_array(angles, 'angles', (3,))
-    entries = euler_to_entries(np.moveaxis(angles, -1, 0), sequence, extrinsic)
+    entries = euler_to_entries((angles[..., 0], angles[..., 1], angles[..., 2]), sequence,
+                               extrinsic)
     out = np.empty(angles.shape[:-1] + (9,))
     # Computing entry-first and transposing once beats nine writes with a 72-byte stride.
-    out[...] = np.moveaxis(entries, 0, -1)
+    out[...] = entries.transpose(tuple(range(1, entries.ndim)) + (0,))
     return out.reshape(angles.shape[:-1] + (3, 3))
 
 
 def _canonical_angles(m: np.ndarray, proper: bool, tol: float):
     """
-    One solution (a, b, c) of the canonical XYX / XYZ sequence and the gimbal-lock mask.
+    One solution a, b, c (...) of the canonical XYX / XYZ sequence and the gimbal-lock mask.
 
-    a and b come from one column of the matrix with atan2 (never acos/asin), c from the
-    residual rotation R_B(b)^T R_A(a)^T R, so the triple reproduces the matrix to rounding
-    error even next to gimbal lock.  At gimbal lock b is snapped onto the lock (0 or pi,
-    +-pi/2), c = 0 and a absorbs the sum/difference.
+    ``m`` holds the canonical matrices' row-major entries last (..., 9).  a and b come from
+    one column of the matrix with atan2 (never acos/asin), c from the residual rotation
+    R_B(b)^T R_A(a)^T R, so the triple reproduces the matrix to rounding error even next to
+    gimbal lock.  At gimbal lock b is snapped onto the lock (0 or pi, +-pi/2), c = 0 and a
+    absorbs the sum/difference.
     """
     if proper:
-        off = np.hypot(m[..., 1, 0], m[..., 2, 0])
-        b = np.arctan2(off, m[..., 0, 0])
-        a = np.arctan2(m[..., 1, 0], -m[..., 2, 0])
+        off = np.hypot(m[..., 3], m[..., 6])
+        b = np.arctan2(off, m[..., 0])
+        a = np.arctan2(m[..., 3], -m[..., 6])
     else:
-        off = np.hypot(m[..., 1, 2], m[..., 2, 2])
-        b = np.arctan2(m[..., 0, 2], off)
-        a = np.arctan2(-m[..., 1, 2], m[..., 2, 2])
+        off = np.hypot(m[..., 5], m[..., 8])
+        b = np.arctan2(m[..., 2], off)
+        a = np.arctan2(-m[..., 5], m[..., 8])
     singular = off <= tol
-    if proper:
-        locked = np.where(m[..., 0, 0] >= 0.0, 0.0, np.pi)
-    else:
-        locked = np.copysign(0.5 * np.pi, m[..., 0, 2])
-    b = np.where(singular, locked, b)
-    a = np.where(singular, np.arctan2(m[..., 2, 1], m[..., 1, 1]), a)
+    # Away from lock, the usual case, the masked replacements would change nothing.
+    locked = np.count_nonzero(singular) > 0
+    if locked:
+        if proper:
+            b = np.where(singular, np.where(m[..., 0] >= 0.0, 0.0, np.pi), b)
+        else:
+            b = np.where(singular, np.copysign(0.5 * np.pi, m[..., 2]), b)
+        a = np.where(singular, np.arctan2(m[..., 7], m[..., 4]), a)
     ca, sa = np.cos(a), np.sin(a)
-    cos_c = ca * m[..., 1, 1] + sa * m[..., 2, 1]
+    cos_c = ca * m[..., 4] + sa * m[..., 7]
     if proper:
-        sin_c = -(ca * m[..., 1, 2] + sa * m[..., 2, 2])
+        sin_c = -(ca * m[..., 5] + sa * m[..., 8])
     else:
-        sin_c = ca * m[..., 1, 0] + sa * m[..., 2, 0]
-    c = np.where(singular, 0.0, np.arctan2(sin_c, cos_c))
-    return np.stack([a, b, c], axis=-1), singular
-
-
-def _other_set(angles: np.ndarray, proper: bool) -> np.ndarray:
-    """Map set 1 to set 2: (a + pi, -b, c + pi) for ABA, (a + pi, pi - b, c + pi) for ABC."""
-    a, b, c = angles[..., 0], angles[..., 1], angles[..., 2]
-    return np.stack([a + np.pi, (0.0 if proper else np.pi) - b, c + np.pi], axis=-1)
+        sin_c = ca * m[..., 3] + sa * m[..., 6]
+    c = np.arctan2(sin_c, cos_c)
+    if locked:
+        c = np.where(singular, 0.0, c)
+    return a, b, c, singular
 
 
 def _solve(matrix: np.ndarray, sequence: str, extrinsic: bool, tol: float):
     """Both solution sets (..., 2, 3), unnormalized and in intrinsic order, plus the mask."""
     seq = _resolve(sequence, extrinsic)
-    canonical = matrix[..., seq.axes, :][..., :, seq.axes]
-    solution, singular = _canonical_angles(canonical, seq.proper, tol)
-    first = seq.sign * solution
-    second = _other_set(first, seq.proper)
+    lead = matrix.shape[:-2]
+    # P R P^T only relabels rows and columns: one gather of the flat entries makes it.
+    canonical = matrix.reshape(lead + (9,))[..., _FLAT_INDEX[seq.name]]
+    a, b, c, singular = _canonical_angles(canonical, seq.proper, tol)
+    if seq.sign < 0:
+        a, b, c = -a, -b, -c
+    # Set 2 is (a + pi, -b, c + pi) for ABA, (a + pi, pi - b, c + pi) for ABC.
+    first, second = (a, b, c), (a + np.pi, (0.0 if seq.proper else np.pi) - b, c + np.pi)
     if seq.proper and seq.sign < 0:
         # Negation left b in [-pi, 0]; the other set has b in [0, pi] and is set 1.  At gimbal
         # lock b is 0 or pi either way and set 1 keeps the member with the third angle 0.
-        swap = ~singular[..., None]
-        first, second = np.where(swap, second, first), np.where(swap, first, second)
-    sets = np.stack([first, second], axis=-2)
+        locked = np.count_nonzero(singular)
+        if not locked:
+            first, second = second, first
+        elif locked < np.size(singular):
+            swap = ~singular
+            first, second = ([np.where(swap, y, x) for x, y in zip(first, second)],
+                             [np.where(swap, x, y) for x, y in zip(first, second)])
+    sets = np.empty(lead + (2, 3))
+    for k in range(3):
+        sets[..., 0, k] = first[k]
+        sets[..., 1, k] = second[k]
     return seq, sets, singular
 
 

@@ -27,7 +27,7 @@ from ..comparison.candidates import Candidate, Comparison, straight_line
 from ..paths.geodesic import geodesic_path
 from ..paths.lines import euler_line
 from ..rotations.axis_angle import log_rotation
-from ..rotations.matrices import elementary
+from ..rotations.matrices import vector_cross
 from ..rotations.quaternions import quaternion_from_rotation
 from ..rotations.sequences import parse_sequence
 
@@ -35,6 +35,8 @@ Rates = Tuple[np.ndarray, np.ndarray]
 #: Below this angle (rad) the rotation-vector coefficients use their Taylor series: the
 #: closed forms lose digits to cancellation (relative 1e-16 / theta^5 at worst).
 SERIES_ANGLE = 0.1
+#: A unit axis' component 1 in :func:`euler_rates`, whose products skip it (x * 1.0 is x).
+_ONE = 1.0
 
 
 def euler_rates(start: np.ndarray, step: np.ndarray, s: np.ndarray, sequence: str,
@@ -43,23 +45,74 @@ def euler_rates(start: np.ndarray, step: np.ndarray, s: np.ndarray, sequence: st
     # Extrinsic A-B-C with angles (a, b, c) is intrinsic C-B-A with angles (c, b, a).
     letters = parse_sequence(sequence).name[::-1 if extrinsic else 1]
     order = [2, 1, 0] if extrinsic else [0, 1, 2]
-    angles = start[..., None, order] + s[:, None] * step[..., None, order]
-    speeds = np.asarray(step, dtype=np.float64)[..., None, order]
-    first = elementary(letters[0], angles[..., 0])
-    second = first @ elementary(letters[1], angles[..., 1])
-    index = ['XYZ'.index(letter) for letter in letters]
-    axes = [np.broadcast_to(np.eye(3)[index[0]], first.shape[:-1]), first[..., :, index[1]],
-            second[..., :, index[2]]]
-    omega = sum(speeds[..., k, None] * axes[k] for k in range(3))
-    alpha = sum((speeds[..., j] * speeds[..., k])[..., None] * np.cross(axes[j], axes[k])
-                for j, k in ((0, 1), (0, 2), (1, 2)))
+    start, step = np.asarray(start, dtype=np.float64), np.asarray(step, dtype=np.float64)
+    speeds = [step[..., None, m] for m in order]
+    # Only the first two rotations carry axes; the third angle moves none of them.
+    first, second = (start[..., None, m] + s * step[..., None, m] for m in order[:2])
+    i0, i1, i2 = ('XYZ'.index(letter) for letter in letters)
+    c0, s0 = np.cos(first), np.sin(first)
+    # The axes, component by component (None for an exact 0): numpy's cross and matmul
+    # wrappers on (N, 3) cost more than this arithmetic.
+    unit = [None] * 3
+    unit[i0] = _ONE
+    axes = [unit, _column(i0, i1, c0, s0),
+            _turned(i0, c0, s0, _column(i1, i2, np.cos(second), np.sin(second)))]
+    shape = np.broadcast_shapes(c0.shape, speeds[0].shape)
+    omega, alpha = np.zeros(shape + (3,)), np.zeros(shape + (3,))
+    for r in range(3):
+        omega[..., r] = _sum(_times(speeds[k], axes[k][r]) for k in range(3))
+        p, q = (r + 1) % 3, (r + 2) % 3
+        alpha[..., r] = _sum(_times(speeds[j] * speeds[k],
+                                    _minus(_times(axes[j][p], axes[k][q]),
+                                           _times(axes[j][q], axes[k][p])))
+                             for j, k in ((0, 1), (0, 2), (1, 2)))
     return omega, alpha
+
+
+def _column(axis: int, j: int, cos, sin) -> list:
+    """Return column j (not ``axis``) of elementary(axis, angle) as components, None for 0."""
+    p, q = (axis + 1) % 3, (axis + 2) % 3
+    out = [None] * 3
+    out[p], out[q] = (cos, sin) if j == p else (-sin, cos)
+    return out
+
+
+def _turned(axis: int, cos, sin, vector: list) -> list:
+    """Return elementary(axis, angle) @ vector for components, None for 0."""
+    p, q = (axis + 1) % 3, (axis + 2) % 3
+    out = list(vector)
+    out[p] = _minus(_times(cos, vector[p]), _times(sin, vector[q]))
+    out[q] = _sum((_times(sin, vector[p]), _times(cos, vector[q])))
+    return out
+
+
+def _times(x, y):
+    """Return x * y, None where either is 0."""
+    if x is None or y is None:
+        return None
+    return y if x is _ONE else x if y is _ONE else x * y
+
+
+def _minus(x, y):
+    """Return x - y, None standing for 0."""
+    if y is None:
+        return x
+    return -y if x is None else x - y
+
+
+def _sum(terms):
+    """Return the sum of the terms left to right, None standing for 0, and 0.0 for none."""
+    total = None
+    for term in terms:
+        if term is not None:
+            total = term if total is None else total + term
+    return 0.0 if total is None else total
 
 
 def geodesic_rates(start: np.ndarray, rotation_vector: np.ndarray, s: np.ndarray) -> Rates:
     """Return omega = R_a theta v and alpha = 0 (..., N, 3) of start Rot(v, s theta)."""
     omega = np.einsum('...ij,...j->...i', start, rotation_vector)
-    omega = np.broadcast_to(omega[..., None, :], omega.shape[:-1] + (s.size, 3)).copy()
+    omega = np.repeat(omega[..., None, :], s.size, axis=-2)
     return omega, np.zeros_like(omega)
 
 
@@ -85,12 +138,12 @@ def rotation_vector_rates(start: np.ndarray, goal: np.ndarray, s: np.ndarray) ->
     r = ra[..., None, :] + s[:, None] * speed
     theta = np.linalg.norm(r, axis=-1)
     b, c, db, dc = (k[..., None] for k in _jacobian_coefficients(theta))
-    cross = np.cross(r, speed)
-    double = np.cross(r, cross)
+    cross = vector_cross(r, speed)
+    double = vector_cross(r, cross)
     omega = speed + b * cross + c * double
     # d theta / ds = (r . r') / theta: with b'/theta and c'/theta no division by theta.
     dot = np.sum(r * speed, axis=-1, keepdims=True)
-    alpha = dot * (db * cross + dc * double) + c * np.cross(speed, cross)
+    alpha = dot * (db * cross + dc * double) + c * vector_cross(speed, cross)
     return omega, alpha
 
 
@@ -103,7 +156,7 @@ def quaternion_rates(start: np.ndarray, goal: np.ndarray, s: np.ndarray) -> Rate
     squared = np.sum(p * p, axis=-1, keepdims=True)
     # vec(p' p*) for quaternions (x, y, z, w): w_p v_p' - w_p' v_p - v_p' x v_p.
     vec = (p[..., 3:] * speed[..., :3] - speed[..., 3:] * p[..., :3]
-           - np.cross(speed[..., :3], p[..., :3]))
+           - vector_cross(speed[..., :3], p[..., :3]))
     omega = 2 * vec / squared
     alpha = -2 * np.sum(p * speed, axis=-1, keepdims=True) / squared * omega
     return omega, alpha
