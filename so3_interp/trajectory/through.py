@@ -34,7 +34,7 @@ shape, not a start_angular_acceleration's, so a jerk limit with a moving start i
 (the geodesic takes both).  A start of zero is the plan from rest, exactly.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
 import math
 from typing import Callable, List, Optional, Tuple
@@ -45,11 +45,12 @@ from .online import CHECK_MARGIN, CHECK_ROUNDS, START_SLACK
 from .optimal import Limits, optimal_law, reachability, SPLINE_GRID, Unreachable
 from .rates import candidate_path, candidate_rates
 from .spline import RotationSpline
-from .timing import (angle_names, COARSE_GRID, LOCAL_GRID, MAX_DURATION, shortest_duration,
-                     speed_bounds, time_law, time_path, Timed)
+from .timing import (angle_names, COARSE_GRID, LOCAL_GRID, MAX_DURATION, profile,
+                     shortest_duration, speed_bounds, time_law, time_path, Timed)
+from ..comparison.candidates import Candidate, Comparison
 from ..comparison.piecewise import Piecewise
 from ..paths.geodesic import sample_times
-from ..rotations.validation import describe, exact
+from ..rotations.validation import as_float_array, describe, exact
 
 #: A moving start's spline leaves its first knot at f omega_0 in its own time (module
 #: docstring): f is tried from its base up, by this factor, while the start rate alone would
@@ -105,6 +106,12 @@ def time_piecewise(piecewise: Piecewise, knots, timing: str, max_angular_velocit
     The joint limits of an Euler path bound each segment by its own steps of the angles.
     """
     knots = exact(knots, 'knots', (len(piecewise.counts) + 1,))
+    if timing != 'optimal' and not any((max_angular_velocity, max_angular_acceleration,
+                                        max_angular_jerk, max_angle_rate,
+                                        max_angle_acceleration)):
+        # Through many waypoints the segments are short, and timing them one by one would
+        # cost numpy's overhead per call many times over their arithmetic.
+        return _time_together(piecewise, knots, timing)
     parts, ends = [], [0.0]
     for comparison, line, n, share in zip(piecewise.comparisons, piecewise.segments,
                                           piecewise.counts, np.diff(knots)):
@@ -141,6 +148,85 @@ def time_piecewise(piecewise: Piecewise, knots, timing: str, max_angular_velocit
                                 for timed, *_ in parts]))
 
 
+def _time_together(piecewise: Piecewise, knots: np.ndarray, timing: str) -> Through:
+    """
+    Do :func:`time_piecewise` without limits, as :func:`time_path` times each segment.
+
+    Every segment then lasts its share of the knot times exactly, and segments with the same
+    count n_k share their samples and profile: each such group's rates and samples are one
+    vectorized call.
+    """
+    counts, durations = piecewise.counts, np.diff(knots)
+    # The segments' starts, summed one after another as time_piecewise sums them.
+    ends = np.concatenate([[0.0], np.cumsum(durations)])
+    first = np.concatenate([[0], np.cumsum(counts)])  # each segment's first sample
+    size = int(first[-1]) + 1
+    tau, s, speed, acceleration = (np.empty(size) for _ in range(4))
+    omegas, alphas = np.empty((size, 3)), np.empty((size, 3))
+    matrices = np.empty((size, 3, 3))
+    angles = None if piecewise.sets is None else np.empty((size, 3))
+    edges = np.empty((len(counts), 2, 3))  # each segment's first and last omega
+    peaks = np.empty((len(counts), 4))  # each segment's largest |omega|, |alpha|, s', |s''|
+    for n in np.unique(counts):
+        group = np.flatnonzero(counts == n)
+        t = sample_times(int(n) + 1)
+        comparison, line = _stacked(piecewise, group)
+        unit, unit_speed, unit_acceleration = profile(timing, t)
+        omega, alpha = _chain(candidate_rates(comparison, line, unit), unit_speed,
+                              unit_acceleration)
+        share = durations[group][:, None]
+        omega, alpha = omega / share[..., None], alpha / share[..., None]**2
+        peaks[group] = np.stack([np.max(np.linalg.norm(omega, axis=-1), axis=-1),
+                                 np.max(np.linalg.norm(alpha, axis=-1), axis=-1),
+                                 np.max(np.abs(unit_speed)) / share[:, 0],
+                                 np.max(np.abs(unit_acceleration)) / share[:, 0]**2], axis=-1)
+        edges[group] = omega[:, [0, -1]]
+        group_angles, group_matrices = candidate_path(comparison, line, unit)
+        # Each segment's last sample is the next one's first: kept only for the last.
+        for out, values in ((tau, t * share + ends[group][:, None]),
+                            (s, np.broadcast_to(unit, (group.size, t.size))),
+                            (speed, unit_speed / share),
+                            (acceleration, unit_acceleration / share**2), (omegas, omega),
+                            (alphas, alpha), (matrices, group_matrices), (angles, group_angles)):
+            if out is not None:
+                out[first[group][:, None] + np.arange(int(n))] = values[:, :-1]
+                if group[-1] == len(counts) - 1:
+                    out[-1] = values[-1, -1]
+    jumps = np.zeros(len(knots))
+    jumps[1:-1] = np.linalg.norm(edges[1:, 0] - edges[:-1, 1], axis=-1)
+    return Through(tau=tau, knots=ends, s=s, speed=speed, acceleration=acceleration,
+                   angles=angles, matrices=matrices, angular_velocity=omegas,
+                   angular_acceleration=alphas, jumps=jumps,
+                   peak_angular_velocity=float(np.max(peaks[:, 0])),
+                   peak_angular_acceleration=float(np.max(peaks[:, 1])), peak_angular_jerk=0.0,
+                   segment_peaks=peaks[:, 2:])
+
+
+def _stacked(piecewise: Piecewise, group: np.ndarray) -> Tuple[Comparison, Candidate]:
+    """
+    Return one comparison and one line holding the segments ``group``'s, stacked.
+
+    :func:`candidate_rates` and :func:`candidate_path` broadcast over the leading dimensions
+    of the boundaries and the angles, so these two stand for the whole group.
+    """
+    comparison = replace(piecewise.comparisons[group[0]], sampled_reference=None,
+                         sampled_line=None, **{name: np.stack(
+                             [getattr(piecewise.comparisons[k], name) for k in group])
+                             for name in ('start', 'goal', 'rotation_vector')})
+    lines = [piecewise.segments[k] for k in group]
+    angles = (None if lines[0].start is None else
+              np.stack([getattr(one, name) for one in lines]) for name in ('start', 'step'))
+    return comparison, Candidate(None, None, *angles, None, 0.0)
+
+
+def _chain(rates: Tuple[np.ndarray, np.ndarray], speed: np.ndarray,
+           acceleration: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """Return omega and alpha in time at T = 1 from those in s, with s' and s'' (M,)."""
+    omega, alpha = rates
+    return (omega * speed[:, None],
+            alpha * (speed * speed)[:, None] + omega * acceleration[:, None])
+
+
 def time_spline(spline: RotationSpline, tau, max_angular_velocity: float = 0.0,
                 max_angular_acceleration: float = 0.0, max_angular_jerk: float = 0.0,
                 timing: str = 'linear',
@@ -175,7 +261,12 @@ def time_spline(spline: RotationSpline, tau, max_angular_velocity: float = 0.0,
         raise ValueError(f'max_angular_jerk {max_angular_jerk!r} needs timing optimal on the'
                          ' spline: its linear timing starts and stops at full speed')
     tau = np.asarray(tau, dtype=np.float64)
-    matrices, omega, alpha = spline(tau)
+    # The spline's pieces and times into them come along with its samples, found once.
+    piece, local, matrices, (omega, alpha) = spline._evaluate(
+        spline._check(as_float_array(tau, 't')))
+    piece, local = piece.reshape(tau.shape), local.reshape(tau.shape)
+    matrices, omega, alpha = (matrices.reshape(tau.shape + (3, 3)),
+                              omega.reshape(tau.shape + (3,)), alpha.reshape(tau.shape + (3,)))
     peaks = [np.linalg.norm(omega, axis=-1).max(), np.linalg.norm(alpha, axis=-1).max()]
     if max_angular_velocity > 0 or max_angular_acceleration > 0:
         peaks = _search(spline, peaks)
@@ -183,13 +274,11 @@ def time_spline(spline: RotationSpline, tau, max_angular_velocity: float = 0.0,
     factor = shortest_duration(float(peaks[0]), float(peaks[1]), 1.0, max_angular_velocity,
                                max_angular_acceleration,
                                float(spline.times[-1] - spline.times[0]))
-    piece = np.clip(np.searchsorted(spline.times, tau, side='right') - 1, 0,
-                    spline.times.size - 2)
     # The segment's position line moves uniformly in time between its knots.
-    steps = np.diff(spline.times)[piece]
+    steps = spline._steps[piece]
     return Through(tau=(tau - spline.times[0]) * factor,
                    knots=(spline.times - spline.times[0]) * factor,
-                   s=(tau - spline.times[piece]) / steps, speed=1.0 / (factor * steps),
+                   s=local / steps, speed=1.0 / (factor * steps),
                    acceleration=np.zeros(tau.size), angles=None, matrices=matrices,
                    angular_velocity=omega / factor, angular_acceleration=alpha / factor**2,
                    jumps=np.zeros(spline.times.size),
@@ -242,7 +331,8 @@ def _optimal_spline(spline: RotationSpline, tau: np.ndarray, limits: Limits,
     return Through(tau=timed.tau, knots=arrivals[-1] * factor,
                    s=(local - times[piece]) / steps, speed=timed.speed * span / steps,
                    acceleration=timed.acceleration * span / steps, angles=None,
-                   matrices=spline(local)[0], angular_velocity=timed.angular_velocity,
+                   matrices=spline._evaluate(local, rates=False)[2],
+                   angular_velocity=timed.angular_velocity,
                    angular_acceleration=timed.angular_acceleration,
                    jumps=np.zeros(times.size), peak_angular_velocity=timed.peak_angular_velocity,
                    peak_angular_acceleration=timed.peak_angular_acceleration,
@@ -253,8 +343,10 @@ def _spline_rates(spline: RotationSpline, s: np.ndarray) -> Tuple[np.ndarray, np
     """Return omega_s and alpha_s at s in [0, 1], which runs the spline's own time."""
     times = spline.times
     span = float(times[-1] - times[0])
-    _, omega, alpha = spline(times[0] + np.clip(s, 0.0, 1.0) * span)
-    return omega * span, alpha * span**2
+    # Within the knots to rounding (t_0 + span may land an ulp beyond t_K-1): no checks.
+    t = times[0] + np.clip(s, 0.0, 1.0) * span
+    omega, alpha = spline._evaluate(t.reshape(-1), matrices=False)[3]
+    return omega.reshape(t.shape + (3,)) * span, alpha.reshape(t.shape + (3,)) * span**2
 
 
 def _moving_start(spline: RotationSpline, start: np.ndarray, limits: Limits,
@@ -288,7 +380,7 @@ def _moving_start(spline: RotationSpline, start: np.ndarray, limits: Limits,
     scale, refusal = base, None
     while refusal is None or scale * lead <= MAX_LEAD:
         try:
-            moving = RotationSpline(times, spline.matrices, scale * start)
+            moving = spline._with_start_rate(scale * start)
         except ValueError:
             if refusal is None:
                 raise
@@ -356,15 +448,16 @@ def _search(spline: RotationSpline, peaks: List[float]) -> List[float]:
     largest |omega| and the largest |alpha| (:func:`time_spline`).
     """
     knots = spline.times
-    cell = np.diff(knots)[:, None] / (COARSE_GRID - 1)
+    cell = spline._steps[:, None] / (COARSE_GRID - 1)
     coarse = (knots[:-1, None] + cell * np.arange(COARSE_GRID)).ravel()
-    _, coarse_omega, coarse_alpha = spline(np.minimum(coarse, knots[-1]))
-    for k, rates in enumerate((coarse_omega, coarse_alpha)):
-        at = int(np.argmax(np.linalg.norm(rates, axis=-1)))
+    # The rates alone, of points within the knots: no checks, no matrices.
+    coarse_rates = spline._evaluate(np.minimum(coarse, knots[-1]), matrices=False)[3]
+    for k, rates in enumerate(coarse_rates):
+        norms = np.linalg.norm(rates, axis=-1)
+        at = int(np.argmax(norms))
         width = cell[min(at // COARSE_GRID, len(cell) - 1), 0]
         local = np.clip(coarse[at] + np.linspace(-width, width, LOCAL_GRID), knots[0],
                         knots[-1])
-        refined = spline(local)[1 + k]
-        peaks[k] = max(peaks[k], np.linalg.norm(rates, axis=-1).max(),
-                       np.linalg.norm(refined, axis=-1).max())
+        refined = spline._evaluate(local, matrices=False)[3][k]
+        peaks[k] = max(peaks[k], norms.max(), np.linalg.norm(refined, axis=-1).max())
     return peaks
