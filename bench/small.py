@@ -23,7 +23,6 @@ moving start (bench/online.py) have their own scripts and targets.
 """
 
 import argparse
-import math
 import sys
 
 import numpy as np

@@ -20,18 +20,19 @@ from typing import Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from .comparison.candidates import compare_rotations, Comparison, MAX_SAMPLES, PARAMETERIZATIONS
+from .comparison.candidates import compare_rotations, Comparison, LABELS, PARAMETERIZATIONS
 from .comparison.near_lock import check_lock_tolerance, LOCK_TOLERANCE
 from .comparison.piecewise import best_piecewise, Piecewise
-from .paths.geodesic import geodesic_quaternions, sample_times
+from .paths.geodesic import (geodesic_quaternions, relative_rotation_vector, sample_times,
+                             SAMPLES)
 from .paths.lines import COMBINATIONS, TRANSITIONS
 from .paths.metrics import distance, NORMS, path_length
-from .paths.waypoints import knot_times, piecewise_geodesic, sample_grid, segment_samples
+from .paths.waypoints import geodesic_on_grid, knot_times, sample_grid, segment_samples
 from .rotations.quaternions import (canonical_quaternion, matrix_from_quaternion,
                                     normalize_quaternion, quaternion_from_rotation,
                                     same_hemisphere, UNIT_TOL)
 from .rotations.sequences import SEQUENCES
-from .rotations.validation import as_float_array, choice, describe, exact, integer, Number
+from .rotations.validation import as_float_array, choice, describe, exact, Number
 from .trajectory.online import check_moving_start, moving_start, START_SLACK
 from .trajectory.rates import candidate_path, candidate_rates
 from .trajectory.spline import RotationSpline
@@ -161,17 +162,24 @@ def plan(request: PlanRequest) -> Plan:
     return result
 
 
+#: The fields of a served Plan that hold numbers, each of which must be finite.
+NUMERIC_FIELDS = ('t', 'quaternions', 'positions', 'angles', 'distances', 'tau',
+                  'angular_velocity', 'angular_acceleration', 'linear_velocity',
+                  'linear_acceleration', 'duration', 's', 'peak_angular_velocity',
+                  'peak_angular_acceleration', 'peak_angular_jerk', 'peak_angle_rates',
+                  'peak_angle_accelerations', 'knots')
+
+
 def _not_finite(result: Plan) -> str:
     """Return the name of the first field of ``result`` that is not finite, else ''."""
-    for name in ('t', 'quaternions', 'positions', 'angles', 'distances', 'tau',
-                 'angular_velocity', 'angular_acceleration', 'linear_velocity',
-                 'linear_acceleration', 'duration', 's', 'peak_angular_velocity',
-                 'peak_angular_acceleration', 'peak_angular_jerk', 'peak_angle_rates',
-                 'peak_angle_accelerations', 'knots'):
-        value = getattr(result, name)
-        if value is not None and not np.all(np.isfinite(value)):
-            return name
-    return ''
+    values = [getattr(result, name) for name in NUMERIC_FIELDS]
+    # One check of all the arrays: a check per field costs a small plan a tenth of its time.
+    arrays = [v.ravel() for v in values if isinstance(v, np.ndarray)]
+    if (np.isfinite(np.concatenate(arrays)).all()
+            and all(math.isfinite(v) for v in values if isinstance(v, float))):
+        return ''
+    return next(name for name, value in zip(NUMERIC_FIELDS, values)
+                if value is not None and not np.isfinite(value).all())
 
 
 def _sequence(value, name: str) -> Sequence:
@@ -186,7 +194,7 @@ def _sequence(value, name: str) -> Sequence:
 def _position(value, name: str) -> np.ndarray:
     """Return a position (3,) in metres, finite and within MAX_POSITION of the origin."""
     position = exact(value, name, (3,))
-    if np.any(np.abs(position) > MAX_POSITION):
+    if (np.abs(position) > MAX_POSITION).any():
         raise ValueError(f'{name} must be metres within +-{MAX_POSITION:g}, got'
                          f' {describe(position)}')
     return position
@@ -208,7 +216,7 @@ def _plan(request: PlanRequest) -> Plan:
     choice(request.parameterization, 'parameterization', PLAN_PARAMETERIZATIONS)
     choice(request.combination, 'combination', COMBINATIONS + ('best',))
     choice(request.transition, 'transition', TRANSITIONS + ('best',))
-    samples = integer(request.samples, 'samples', 2, MAX_SAMPLES)
+    samples = SAMPLES.check(request.samples, 'samples')
     choice(request.norm, 'norm', NORMS)
     tolerance = TOLERANCE.check(request.tolerance, 'tolerance')
     choice(request.timing, 'timing', PROFILES)
@@ -230,7 +238,7 @@ def _plan(request: PlanRequest) -> Plan:
                                'max_angular_velocity', max_velocity),
                    _start_rate(request.start_angular_acceleration, 'start_angular_acceleration',
                                'max_angular_acceleration', max_acceleration))
-    moving = bool(np.any(start_rates[0]) or np.any(start_rates[1]))
+    moving = bool(start_rates[0].any() or start_rates[1].any())
     if moving:
         check_moving_start(request.parameterization, request.timing, *start_rates,
                            max_acceleration)
@@ -238,18 +246,20 @@ def _plan(request: PlanRequest) -> Plan:
     times = _sequence(request.times, 'times')
     waypoint_positions = _sequence(request.waypoint_positions, 'waypoint_positions')
     warnings = []
-    quats = []
-    named = ([('start', request.start)]
-             + [(f'waypoints[{i}]', q) for i, q in enumerate(waypoints)]
-             + [('goal', request.goal)])
-    for name, raw in named:
-        q = exact(raw, f'{name} quaternion', (4,))
-        unit = normalize_quaternion(q, f'{name} quaternion')
+    names = ['start'] + [f'waypoints[{i}]' for i in range(len(waypoints))] + ['goal']
+    raws = np.stack([exact(raw, f'{name} quaternion', (4,)) for name, raw in
+                     zip(names, [request.start, *waypoints, request.goal])])
+    try:
+        quats = normalize_quaternion(raws)  # all K at once, row by row the same bits
+    except ValueError:  # a zero one: refused naming it
+        for name, q in zip(names, raws):
+            normalize_quaternion(q, f'{name} quaternion')
+        raise
+    for name, q in zip(names, raws.tolist()):
         length = math.hypot(*q)  # no overflow for huge components
         if abs(length - 1.0) > UNIT_TOL:
-            warnings.append(f'{name} quaternion {describe(q)} had norm {length:.6g} and was'
-                            ' normalized')
-        quats.append(unit)
+            warnings.append(f'{name} quaternion {describe(np.array(q))} had norm'
+                            f' {length:.6g} and was normalized')
     positions = [_position(p, f'{name} position') for name, p in
                  (('start', request.start_position), ('goal', request.goal_position))]
     if len(waypoint_positions):
@@ -279,7 +289,9 @@ def _plan(request: PlanRequest) -> Plan:
                              lock_tolerance, warnings, times, waypoint_positions,
                              start_rates[0] if moving else None)
     # Rotations of quaternions just normalized: compare's checks of them would be redundant.
-    start, goal = matrix_from_quaternion(np.stack(quats))
+    # Normalized once more, as the matrices always were: an Euler line between ends equal
+    # to rounding takes its long way by the sign of that rounding.
+    start, goal = matrix_from_quaternion(quats)
     comparison = compare_rotations(start, goal, request.parameterization,
                                    sample_times(samples), request.norm,
                                    lock_tolerance=lock_tolerance)
@@ -318,7 +330,7 @@ def _plan(request: PlanRequest) -> Plan:
                    else steps * timed.peak_speed_rate)
 
 
-def _plan_moving(request: PlanRequest, quats: list, positions: list, samples: int,
+def _plan_moving(request: PlanRequest, quats: np.ndarray, positions: list, samples: int,
                  tolerance: float, limits: Tuple[float, float, float],
                  start_rates: Tuple[np.ndarray, np.ndarray], warnings: list) -> Plan:
     """Plan from a moving start to rest at the goal (:mod:`so3_interp.trajectory.online`)."""
@@ -398,16 +410,16 @@ def _served(timed: Union[Timed, Through], delta: np.ndarray, **fields) -> Plan:
                 peak_angular_jerk=timed.peak_angular_jerk, **fields)
 
 
-def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, duration: float,
-                  tolerance: float, limits: Tuple[float, ...], lock_tolerance: float,
-                  warnings: list, times: Sequence, waypoint_positions: Sequence,
-                  start_rate: Optional[np.ndarray] = None) -> Plan:
+def _plan_through(request: PlanRequest, quats: np.ndarray, ends: list, samples: int,
+                  duration: float, tolerance: float, limits: Tuple[float, ...],
+                  lock_tolerance: float, warnings: list, times: Sequence,
+                  waypoint_positions: Sequence, start_rate: Optional[np.ndarray] = None) -> Plan:
     """
     Plan through the K orientations ``quats``: a piecewise line or the spline.
 
     ``start_rate``, the spline's only, is omega at the first waypoint (None: at rest).
     """
-    matrices = matrix_from_quaternion(np.stack(quats))
+    matrices = matrix_from_quaternion(quats)
     given = len(times) > 0
     knots = knot_times(matrices, None if given else duration, times if given else None)
     if knots[-1] > MAX_DURATION:
@@ -420,8 +432,13 @@ def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, d
             raise ValueError(f'timing {request.timing} is not for the spline: it keeps its knot'
                              ' times (linear), stretched as a whole only where a limit needs'
                              ' it, or moves along it as fast as the limits allow (optimal)')
-        piecewise, reference = None, piecewise_geodesic(matrices, counts)
-        through = time_spline(RotationSpline(knots, matrices), grid.tau, *limits[:3],
+        # The waypoints are checked and the grid made: the spline and the reference reuse
+        # them, and the segments' motions, rather than check and compute them again.
+        motion = relative_rotation_vector(matrices[:-1], matrices[1:])
+        piecewise = None
+        reference = geodesic_on_grid(matrices, motion, grid.segment, grid.s)
+        spline = RotationSpline.from_checked(knots, matrices, motion=motion)
+        through = time_spline(spline, grid.tau, *limits[:3],
                               timing=request.timing, start_angular_velocity=start_rate)
         sampled, distances = through.matrices, distance(through.matrices, reference,
                                                         request.norm)
@@ -430,7 +447,9 @@ def _plan_through(request: PlanRequest, quats: list, ends: list, samples: int, d
                                    lock_tolerance=lock_tolerance,
                                    combination=request.combination,
                                    transition=request.transition)
-        reference = piecewise_geodesic(piecewise.waypoints, counts)
+        reference = geodesic_on_grid(piecewise.waypoints,
+                                     np.stack([c.rotation_vector for c in piecewise.comparisons]),
+                                     grid.segment, grid.s)
         through = time_piecewise(piecewise, knots, request.timing, *limits)
         sampled, distances = piecewise.sample()[1], piecewise.distances()
         if piecewise.sets is not None:  # each angle's rate is its segment's step times s'
@@ -576,7 +595,8 @@ def _report(request: PlanRequest, comparison: Comparison, candidate, deviation: 
                  ('peak_angle_accelerations',
                   ' '.join(_number(v) for v in steps * timed.peak_speed_rate))]
     if euler and 'best' in (request.combination, request.transition):
-        rows += [(f'table.{c.transition}.{c.combination}', _number(c.total))
-                 for c in comparison.candidates]
+        # From the totals: building the 32 candidates would cost the report most of its time.
+        rows += [(f'table.{transition}.{combination}', _number(total))
+                 for (transition, combination), total in zip(LABELS, comparison.totals)]
     rows += [('warning', w) for w in warnings]
     return tuple(rows)

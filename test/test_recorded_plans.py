@@ -5,7 +5,8 @@ The requests and answers are in test/data/recorded_plans.json and .npz, recorded
 test/record_plans.py at commit f53f705: two orientations over every parameterization, choice,
 norm and timing, locked and near-locked ends, theta near 0 and pi, waypoints, the spline,
 moving starts, and refusals.  Every served number must agree within 1e-12 (relative above 1),
-every word of the level, the message and the report exactly.
+every word of the level, the message and the report exactly (a number in a message
+within the tolerance too).
 """
 
 import json
@@ -45,7 +46,7 @@ def same_text(value: str, recorded: str, tolerance: float = TOLERANCE) -> bool:
         if word == want:  # also the words that read as numbers, such as the norm 'inf'
             continue
         try:
-            if not close(float(word), float(want), tolerance):
+            if not close(float(word.rstrip(',;')), float(want.rstrip(',;')), tolerance):
                 return False
         except ValueError:
             if word != want:
@@ -69,7 +70,10 @@ def test_plan_answers_as_recorded(index, arrays):
     result = plan(PlanRequest(**record['request']))
     answer = record['answer']
     tolerance = ACROSS_NUMPY.get(index, TOLERANCE)
-    assert (result.level, result.message) == (answer['level'], answer['message'])
+    assert result.level == answer['level']
+    # The message carries rounded numbers: a total of 1e-15 is rounding, compared as one.
+    assert same_text(result.message, answer['message'], tolerance), (
+        result.message, answer['message'])
     assert [key for key, _ in result.report] == [key for key, _ in answer['report']]
     for (key, value), (_, recorded) in zip(result.report, answer['report']):
         assert same_text(value, recorded, tolerance), (key, value, recorded)

@@ -1,9 +1,13 @@
 """The geodesic (shortest) curve R_a Rot(v, t theta) between two rotations (thesis 3.38-3.39)."""
 
+from functools import lru_cache
+import math
+
 import numpy as np
 
 from ..rotations.axis_angle import log_rotation, rodrigues
-from ..rotations.matrices import check_rotation, from_entries
+from ..rotations.matrices import check_rotation, from_entries, vector_norm
+from ..rotations.quaternions import matrix_from_quaternion, quaternion_from_rotation
 from ..rotations.validation import as_float_array, Number
 
 #: The most samples of one path, a guard against a mistyped count that would fill memory.
@@ -18,7 +22,13 @@ ANTIPODAL_TOL = 1e-9
 
 def sample_times(samples: int) -> np.ndarray:
     """Return the thesis's sample times t_i = i / (N - 1), i = 0 ... N - 1 (N in SAMPLES)."""
-    return np.linspace(0.0, 1.0, SAMPLES.check(samples, 'samples'))
+    return _grid(SAMPLES.check(samples, 'samples')).copy()
+
+
+@lru_cache(maxsize=64)
+def _grid(samples: int) -> np.ndarray:
+    # Kept, as linspace costs a small plan more than the copy the caller gets.
+    return np.linspace(0.0, 1.0, samples)
 
 
 def relative_rotation_vector(start: np.ndarray, goal: np.ndarray) -> np.ndarray:
@@ -28,11 +38,16 @@ def relative_rotation_vector(start: np.ndarray, goal: np.ndarray) -> np.ndarray:
 
 def is_antipodal(rotation_vector: np.ndarray) -> np.ndarray:
     """Flag where the relative angle is pi (within ANTIPODAL_TOL): the geodesic is not unique."""
-    return np.linalg.norm(rotation_vector, axis=-1) >= np.pi - ANTIPODAL_TOL
+    return vector_norm(rotation_vector) >= np.pi - ANTIPODAL_TOL
 
 
 def geodesic_path(start: np.ndarray, rotation_vector: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Sample start Rot(v, t theta) as (..., N, 3, 3) for validated arrays; no checks."""
+    if start.ndim == 2 and rotation_vector.ndim == 1:
+        # One geodesic, as a plan of two orientations has: through its quaternions, in a
+        # third of the numpy calls of the entries (equal to rounding).
+        return matrix_from_quaternion(geodesic_quaternions(quaternion_from_rotation(start),
+                                                           rotation_vector, t))
     return from_entries(geodesic_entries(start, rotation_vector, t))
 
 
@@ -54,12 +69,15 @@ def geodesic_quaternions(start: np.ndarray, rotation_vector: np.ndarray,
     ``start`` is a unit quaternion (4,) of the start matrix, ``rotation_vector`` r (3,);
     sample 0 is ``start`` itself and the samples follow it without sign jumps (slerp).
     """
-    half = 0.5 * t * np.linalg.norm(rotation_vector)
+    # np.linalg.norm's value for one vector, without its cost in a small plan.
+    angle = math.sqrt(float(rotation_vector.dot(rotation_vector)))
+    half = 0.5 * t * angle
     steps = np.empty((t.size, 4))
-    # sin(t theta / 2) r / theta, through sinc so that it stays exact as theta -> 0.
-    steps[:, :3] = (0.5 * t * np.sinc(half / np.pi))[:, None] * rotation_vector
+    # sin(t theta / 2) r / theta: r / theta is the unit axis, exact as theta -> 0.
+    steps[:, :3] = (np.sin(half)[:, None] * (rotation_vector / angle) if angle > 0.0
+                    else 0.0)
     steps[:, 3] = np.cos(half)
-    x, y, z, w = start
+    x, y, z, w = start.tolist()
     # Rows of left multiplication by q_a: one product for all N samples.
     left = np.array([[w, -z, y, x], [z, w, -x, y], [-y, x, w, z], [-x, -y, -z, w]])
     return steps @ left.T

@@ -210,7 +210,18 @@ def piecewise_geodesic(matrices, counts) -> np.ndarray:
     """
     matrices = check_waypoints(matrices)
     segment, s = segment_parameters(check_counts(counts, len(matrices) - 1))
-    motion = relative_rotation_vector(matrices[:-1], matrices[1:])
+    return geodesic_on_grid(matrices, relative_rotation_vector(matrices[:-1], matrices[1:]),
+                            segment, s)
+
+
+def geodesic_on_grid(matrices: np.ndarray, motion: np.ndarray, segment: np.ndarray,
+                     s: np.ndarray) -> np.ndarray:
+    """
+    Do :func:`piecewise_geodesic` for checked waypoints, their motions and a grid; no checks.
+
+    ``motion`` (K - 1, 3) are the segments' ``relative_rotation_vector``, ``segment`` and
+    ``s`` (N,) the grid's (:func:`segment_parameters`), which a planner has computed already.
+    """
     steps = np.stack(rodrigues(motion[segment] * s[:, None]), axis=-1).reshape(-1, 3, 3)
     return matrices[segment] @ steps
 

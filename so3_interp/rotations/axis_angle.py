@@ -1,10 +1,11 @@
 """Axis-angle (Rodrigues, thesis 2.9 and 3.33-3.37) and rotation vectors: exp and log of SO(3)."""
 
+import math
 from typing import Tuple
 
 import numpy as np
 
-from .matrices import check_rotation
+from .matrices import check_rotation, vector_norm
 from .quaternions import quaternion_from_rotation
 from .validation import as_float_array, describe
 
@@ -25,7 +26,7 @@ def exp(rotation_vector) -> np.ndarray:
 
 def rodrigues(r: np.ndarray) -> list:
     """Return :func:`exp` of validated rotation vectors (..., 3) as its 9 row-major entries."""
-    theta = np.linalg.norm(r, axis=-1)
+    theta = vector_norm(r)
     a = np.sinc(theta / np.pi)
     b = 0.5 * np.sinc(theta / (2 * np.pi)) ** 2
     c = np.cos(theta)
@@ -54,22 +55,37 @@ def log(matrix) -> np.ndarray:
 def log_rotation(m: np.ndarray) -> np.ndarray:
     """Do :func:`log` for float64 rotations (..., 3, 3) already checked."""
     q = quaternion_from_rotation(m)
+    if q.ndim == 1:  # one rotation: Python floats, as quaternion_from_rotation says why
+        return np.array(_one_log(*q.tolist()))
     vec, w = q[..., :3], q[..., 3]
-    s = np.linalg.norm(vec, axis=-1)
+    s = vector_norm(vec)
     theta = 2.0 * np.arctan2(s, w)
     # theta / s -> 2 / w as s -> 0; w >= 0 and w = 1 there, so the switch is smooth.
     scale = np.where(s > 1e-8, theta / np.where(s > 1e-8, s, 1.0), 2.0 / np.maximum(w, 1e-300))
     r = scale[..., None] * vec
     # A half turn must not come out one rounding step longer than pi.
-    length = np.linalg.norm(r, axis=-1, keepdims=True)
+    length = vector_norm(r, keepdims=True)
     return np.where(length > np.pi, r * (np.nextafter(np.pi, 0.0) / np.maximum(length, np.pi)),
                     r)
+
+
+def _one_log(x: float, y: float, z: float, w: float) -> tuple:
+    """Return :func:`log_rotation` of one unit quaternion, w >= 0, by the same operations."""
+    s = math.sqrt(x * x + y * y + z * z)
+    theta = 2.0 * math.atan2(s, w)
+    scale = theta / s if s > 1e-8 else 2.0 / max(w, 1e-300)
+    r = scale * x, scale * y, scale * z
+    length = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+    if length > math.pi:
+        factor = math.nextafter(math.pi, 0.0) / length
+        return tuple(v * factor for v in r)
+    return r
 
 
 def axis_angle_from_matrix(matrix) -> Tuple[np.ndarray, np.ndarray]:
     """Return unit axes (..., 3) and angles (...,) in [0, pi]; the identity gets DEFAULT_AXIS."""
     r = log(matrix)
-    theta = np.linalg.norm(r, axis=-1)
+    theta = vector_norm(r)
     safe = np.where(theta > 0, theta, 1.0)[..., None]
     axis = np.where(theta[..., None] > 0, r / safe, DEFAULT_AXIS)
     return axis, np.minimum(theta, np.pi)
@@ -79,7 +95,7 @@ def matrix_from_axis_angle(axis, angle) -> np.ndarray:
     """Rotation matrices (..., 3, 3) of unit axes (..., 3) by angles (...) (thesis 3.13)."""
     axis = as_float_array(axis, 'axis', (3,))
     angle = as_float_array(angle, 'angle')
-    norm = np.linalg.norm(axis, axis=-1)
+    norm = vector_norm(axis)
     if np.any(np.abs(norm - 1.0) > 1e-6):
         raise ValueError(f'axis must have unit length, got {describe(axis)}')
     return exp(axis / norm[..., None] * angle[..., None])

@@ -72,6 +72,32 @@ def project_to_so3(matrix) -> np.ndarray:
     return u @ vt
 
 
+def vector_norm(v: np.ndarray, keepdims: bool = False) -> np.ndarray:
+    """
+    Return ``np.linalg.norm(v, axis=-1)`` of float64 vectors (..., n), to the bit.
+
+    The same sum of squares without the wrapper, whose checks cost a small plan more than
+    its arithmetic.
+    """
+    return np.sqrt(np.add.reduce(v * v, axis=-1, keepdims=keepdims))
+
+
+def vector_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """
+    Return ``np.cross(a, b)`` of float64 vectors (..., 3), broadcast, to the bit.
+
+    The same products and differences, without the wrapper's axis handling, which costs
+    a small plan more than the arithmetic.
+    """
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a1 * b2 - a2 * b1
+    out[..., 1] = a2 * b0 - a0 * b2
+    out[..., 2] = a0 * b1 - a1 * b0
+    return out
+
+
 def relative_angle(r1: np.ndarray, r2: np.ndarray) -> np.ndarray:
     """
     Geodesic angle in [0, pi] between rotations ``r1`` and ``r2`` (..., 3, 3), broadcast.

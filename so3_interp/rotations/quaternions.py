@@ -1,5 +1,7 @@
 """Unit quaternions in ROS order (x, y, z, w), to and from rotation matrices."""
 
+import math
+
 import numpy as np
 
 from .matrices import check_rotation
@@ -7,10 +9,22 @@ from .validation import as_float_array, describe
 
 #: A quaternion whose norm differs from 1 by more than this is reported as non-unit.
 UNIT_TOL = 1e-6
+#: Up to this many quaternions or matrices are converted in Python floats: numpy's cost per
+#: call is then most of the work, and the same operations in the same order give the same
+#: bits as the vectorized code (the sign of w at a half turn decides an axis downstream).
+FEW = 4
 #: Where 4 q_p (x, y, z, w) is among the terms of quaternion_from_matrix for pivot p:
 #: 4 q_p^2 (0-3: x, y, z, w), then m10 + m01, m20 + m02, m21 + m12, m21 - m12, m02 - m20,
 #: m10 - m01 (4-9).
-_PIVOT_TERMS = np.array([[0, 4, 5, 7], [4, 1, 6, 8], [5, 6, 2, 9], [7, 8, 9, 3]])
+_PIVOT_TERMS_ROWS = ((0, 4, 5, 7), (4, 1, 6, 8), (5, 6, 2, 9), (7, 8, 9, 3))
+_PIVOT_TERMS = np.array(_PIVOT_TERMS_ROWS)
+#: The matrix of a unit quaternion entry by entry, row-major, as
+#: BASE + SCALE (p[FIRST] + SIGN p[SECOND]) of the products p[4 i + j] = q_i q_j.
+_FIRST = np.array([5, 1, 2, 1, 0, 6, 2, 6, 0])  # yy, xy, xz, xy, xx, yz, xz, yz, xx
+_SECOND = np.array([10, 14, 13, 14, 10, 12, 13, 12, 5])  # zz, wz, wy, wz, zz, wx, wy, wx, yy
+_SIGN = np.array([1.0, -1.0, 1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0])
+_SCALE = np.array([-2.0, 2.0, 2.0, 2.0, -2.0, 2.0, 2.0, 2.0, -2.0])
+_BASE = np.array([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0])
 
 
 def normalize_quaternion(q, name: str = 'quaternion') -> np.ndarray:
@@ -20,22 +34,47 @@ def normalize_quaternion(q, name: str = 'quaternion') -> np.ndarray:
     Dividing by the largest component first keeps huge quaternions from overflowing.
     """
     q = as_float_array(q, name, (4,))
-    scale = np.max(np.abs(q), axis=-1, keepdims=True)
-    if np.any(scale < 1e-12):
+    if q.size <= FEW * 4:  # a few: Python floats (see quaternion_from_rotation)
+        units = [_one_unit(row, name, q) for row in q.reshape(-1, 4).tolist()]
+        return np.array(units).reshape(q.shape)
+    scale = np.abs(q).max(axis=-1, keepdims=True)
+    if (scale < 1e-12).any():
         raise ValueError(f'{name} has zero length and is no rotation: {describe(q)}')
     q = q / scale
-    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+    # np.linalg.norm's own sum, without its wrapper: the same bits.
+    return q / np.sqrt(np.add.reduce(q * q, axis=-1, keepdims=True))
+
+
+def _one_unit(q: list, name: str, given: np.ndarray) -> list:
+    """Return :func:`normalize_quaternion` of one quaternion, by the same operations."""
+    scale = max(abs(c) for c in q)
+    if not scale >= 1e-12:
+        raise ValueError(f'{name} has zero length and is no rotation: {describe(given)}')
+    x, y, z, w = (c / scale for c in q)
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
+    return [x / norm, y / norm, z / norm, w / norm]
 
 
 def matrix_from_quaternion(q) -> np.ndarray:
     """Rotation matrices (..., 3, 3) of quaternions (..., 4) (x, y, z, w), normalized first."""
-    x, y, z, w = np.moveaxis(normalize_quaternion(q, 'q'), -1, 0)
+    q = normalize_quaternion(q, 'q')
+    if q.size <= FEW * 4:
+        return np.array([_one_matrix(*row) for row in q.reshape(-1, 4).tolist()]).reshape(
+            q.shape[:-1] + (3, 3))
+    # Entry k is BASE + SCALE (q_a q_b +- q_c q_d): 1 - 2 (yy + zz), 2 (xy - wz), ...; the
+    # 16 products at once, so that many matrices cost a handful of numpy calls, not 25.
+    products = (q[..., :, None] * q[..., None, :]).reshape(q.shape[:-1] + (16,))
+    entries = _BASE + _SCALE * (products[..., _FIRST] + _SIGN * products[..., _SECOND])
+    return entries.reshape(q.shape[:-1] + (3, 3))
+
+
+def _one_matrix(x: float, y: float, z: float, w: float) -> list:
+    """Return the 9 entries of :func:`matrix_from_quaternion` of one unit quaternion."""
     xx, yy, zz = x * x, y * y, z * z
     xy, xz, yz, wx, wy, wz = x * y, x * z, y * z, w * x, w * y, w * z
-    rows = [1 - 2 * (yy + zz), 2 * (xy - wz), 2 * (xz + wy),
+    return [1 - 2 * (yy + zz), 2 * (xy - wz), 2 * (xz + wy),
             2 * (xy + wz), 1 - 2 * (xx + zz), 2 * (yz - wx),
             2 * (xz - wy), 2 * (yz + wx), 1 - 2 * (xx + yy)]
-    return np.stack(rows, axis=-1).reshape(x.shape + (3, 3))
 
 
 def quaternion_from_matrix(matrix) -> np.ndarray:
@@ -51,17 +90,42 @@ def quaternion_from_matrix(matrix) -> np.ndarray:
 
 def quaternion_from_rotation(m: np.ndarray) -> np.ndarray:
     """Do :func:`quaternion_from_matrix` for float64 rotations (..., 3, 3) already checked."""
-    f = m.reshape(m.shape[:-2] + (9,))
-    trace = f[..., 0] + f[..., 4] + f[..., 8]
-    diag = np.concatenate([f[..., ::4], trace[..., None]], axis=-1)
-    pivot = np.argmax(diag, axis=-1)
-    sums = f[..., [3, 6, 7]] + f[..., [1, 2, 5]]  # m10 + m01, m20 + m02, m21 + m12
-    diffs = f[..., [7, 2, 3]] - f[..., [5, 6, 1]]  # m21 - m12, m02 - m20, m10 - m01
-    squares = 1 + 2 * diag[..., :3] - trace[..., None]
-    terms = np.concatenate([squares, 1 + trace[..., None], sums, diffs], axis=-1)
-    q = np.take_along_axis(terms, _PIVOT_TERMS[pivot], axis=-1)
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    return canonical_quaternion(q)
+    lead = m.shape[:-2]
+    if not lead:  # one matrix, as every plan converts a few: Python floats (see FEW)
+        return np.array(_one_quaternion(m.ravel().tolist()))
+    # Rows of 9 entries, and plain gathers on them: take_along_axis and fancy indexing of
+    # the trailing axis cost a small plan more than the arithmetic.
+    f = m.reshape(-1, 9)
+    trace = f[:, 0] + f[:, 4] + f[:, 8]
+    terms = np.empty((f.shape[0], 10))
+    terms[:, :3] = f[:, ::4]
+    terms[:, 3] = trace
+    pivot = np.argmax(terms[:, :4], axis=-1)
+    terms[:, :3] *= 2
+    terms[:, :3] += 1
+    terms[:, :3] -= trace[:, None]  # 1 + 2 m_ii - trace, as the squares were
+    terms[:, 3] += 1
+    terms[:, 4], terms[:, 5], terms[:, 6] = f[:, 3] + f[:, 1], f[:, 6] + f[:, 2], f[:, 7] + f[:, 5]
+    terms[:, 7], terms[:, 8], terms[:, 9] = f[:, 7] - f[:, 5], f[:, 2] - f[:, 6], f[:, 3] - f[:, 1]
+    q = terms[np.arange(f.shape[0])[:, None], _PIVOT_TERMS[pivot]]
+    q /= np.sqrt(np.add.reduce(q * q, axis=-1, keepdims=True))
+    return canonical_quaternion(q.reshape(lead + (4,)))
+
+
+def _one_quaternion(f: list) -> tuple:
+    """Return :func:`quaternion_from_rotation` of one matrix given as its 9 entries."""
+    trace = f[0] + f[4] + f[8]
+    diagonal = (f[0], f[4], f[8], trace)
+    pivot = diagonal.index(max(diagonal))
+    terms = (1 + 2 * f[0] - trace, 1 + 2 * f[4] - trace, 1 + 2 * f[8] - trace, 1 + trace,
+             f[3] + f[1], f[6] + f[2], f[7] + f[5], f[7] - f[5], f[2] - f[6], f[3] - f[1])
+    x, y, z, w = (terms[k] for k in _PIVOT_TERMS_ROWS[pivot])
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
+    x, y, z, w = x / norm, y / norm, z / norm, w / norm
+    first = x if x != 0 else (y if y != 0 else z)
+    if w < 0 or (w == 0 and first < 0):
+        return -x, -y, -z, -w
+    return x, y, z, w
 
 
 def canonical_quaternion(q: np.ndarray) -> np.ndarray:
@@ -72,8 +136,8 @@ def canonical_quaternion(q: np.ndarray) -> np.ndarray:
     always has one representative.
     """
     w = q[..., 3]
-    first = np.take_along_axis(q[..., :3], np.argmax(q[..., :3] != 0, axis=-1)[..., None],
-                               axis=-1)[..., 0]
+    x, y, z = q[..., 0], q[..., 1], q[..., 2]
+    first = np.where(x != 0, x, np.where(y != 0, y, z))
     flip = (w < 0) | ((w == 0) & (first < 0))
     return np.where(flip[..., None], -q, q)
 

@@ -37,6 +37,8 @@ def describe(value: Any) -> str:
 
 def _is_real(value: Any) -> bool:
     """Return True for an int or float (Python's or numpy's), False for a bool or anything else."""
+    if type(value) in (float, int):  # most values: skip the slower abstract-class checks
+        return True
     return (isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
             and not isinstance(value, np.timedelta64))
 
@@ -81,22 +83,20 @@ class Number:
         ``scale`` converts the caller's unit (degrees at the command line) to the one of the
         bounds; the message speaks the caller's unit, ``unit``.
         """
-        wanted = f'{name} must be {self.words(scale, unit)}'
         if isinstance(value, np.ndarray) and value.shape == ():
             value = value[()]
-        if not _is_real(value):
-            raise ValueError(f'{wanted}, got {describe(value)}')
-        try:
-            number = float(value) * scale
-        except OverflowError:  # an int beyond float range
-            raise ValueError(f'{wanted}, got {describe(value)}') from None
-        if not math.isfinite(number):
-            raise ValueError(f'{wanted}, got {describe(value)}')
-        if self.integer and number != math.floor(number):
-            raise ValueError(f'{wanted}, got {describe(value)}')
-        above = number > self.low if self.low_open else number >= self.low
-        if not ((above and number <= self.high) or (self.off and number == 0)):
-            raise ValueError(f'{wanted}, got {describe(value)}')
+        number = None
+        if _is_real(value):
+            try:
+                number = float(value) * scale
+            except OverflowError:  # an int beyond float range
+                pass
+        if (number is None or not math.isfinite(number)
+                or (self.integer and number != math.floor(number))
+                or not ((number > self.low if self.low_open else number >= self.low)
+                        and number <= self.high or (self.off and number == 0))):
+            # The words only where they are needed: a check that passes is most of a plan's.
+            raise ValueError(f'{name} must be {self.words(scale, unit)}, got {describe(value)}')
         return int(number) if self.integer else number
 
 
@@ -113,13 +113,17 @@ def as_float_array(value: Any, name: str, trailing: tuple = ()) -> np.ndarray:
     if array.ndim < len(trailing) or array.shape[array.ndim - len(trailing):] != trailing:
         shape = '(..., ' + ', '.join(str(n) for n in trailing) + ')'
         raise ValueError(f'{name} must have shape {shape}, got shape {array.shape}')
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise ValueError(f'{name} must be finite, got {describe(value)}')
     return array
 
 
 def exact(value: Any, name: str, shape: tuple) -> np.ndarray:
     """Convert to a finite float64 array of exactly ``shape``: () for a number, (n,) a vector."""
+    if (type(value) in (tuple, list) and len(shape) == 1 and len(value) == shape[0]
+            and all(type(v) is float and math.isfinite(v) for v in value)):
+        # Finite Python floats, as a request carries its vectors: checked without numpy.
+        return np.array(value)
     array = as_float_array(value, name)
     if array.shape != shape:
         wanted = 'a single number' if shape == () else f'shape {shape}'

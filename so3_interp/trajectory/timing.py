@@ -22,6 +22,7 @@ from typing import Callable, Optional, Tuple
 import numpy as np
 
 from .optimal import angular_jerk, Law, Limits, motion, optimal_law, seven_phase, stretch
+from ..rotations.matrices import vector_norm
 from ..rotations.validation import choice, Number
 
 PROFILES = ('linear', 'cubic', 'quintic', 'trapezoidal', 'optimal')
@@ -188,15 +189,17 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
     if limited:
         cell = 1.0 / (COARSE_GRID - 1)
         local = np.clip(np.concatenate([
-            u[np.argmax(np.linalg.norm(rate, axis=-1))] + np.linspace(-cell, cell, LOCAL_GRID)
+            u[np.argmax(vector_norm(rate))] + np.linspace(-cell, cell, LOCAL_GRID)
             for rate in (omega, alpha)]), 0.0, 1.0)
         refined = _unit_rates(rates, name, local)
         omega = np.concatenate([omega, refined[3]])
         alpha = np.concatenate([alpha, refined[4]])
-    total = shortest_duration(float(np.max(np.linalg.norm(omega, axis=-1))),
-                              float(np.max(np.linalg.norm(alpha, axis=-1))), duration,
-                              max_angular_velocity, max_angular_acceleration)
-    peak_speed, peak_rate = float(np.max(np.abs(speed))), float(np.max(np.abs(acceleration)))
+    # The peaks at T = 1 only where a rate limit reads them.
+    peaks = ((float(np.max(vector_norm(omega))), float(np.max(vector_norm(alpha))))
+             if max_angular_velocity > 0 or max_angular_acceleration > 0 else (0.0, 0.0))
+    total = shortest_duration(*peaks, duration, max_angular_velocity, max_angular_acceleration)
+    peak_speed, peak_rate = ((1.0, 0.0) if name == 'linear' else  # s' = 1, s'' = 0
+                             (float(np.max(np.abs(speed))), float(np.max(np.abs(acceleration)))))
     jerk = _unit_jerk(rates, u) if max_angular_jerk > 0 else 0.0
     total = _at_least(total, ((f'max_angular_jerk {max_angular_jerk!r}', max_angular_jerk,
                                (jerk, 3)),
@@ -206,8 +209,8 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
     omega = omega / total
     alpha = alpha / total**2
     return Timed(t * total, s[:n], speed[:n] / total, acceleration[:n] / total**2,
-                 omega[:n], alpha[:n], total, float(np.max(np.linalg.norm(omega, axis=-1))),
-                 float(np.max(np.linalg.norm(alpha, axis=-1))), jerk / total**3,
+                 omega[:n], alpha[:n], total, float(np.max(vector_norm(omega))),
+                 float(np.max(vector_norm(alpha))), jerk / total**3,
                  peak_speed / total, peak_rate / total**2)
 
 
@@ -248,7 +251,7 @@ def _unit_jerk(rates: Rates, u: np.ndarray) -> float:
     s, speed, acceleration = profile('quintic', u)
     third = 60 + u * (360 * u - 360)
     jerk = angular_jerk(rates, s, speed, acceleration, third, *rates(s))
-    return float(np.max(np.linalg.norm(jerk, axis=-1)))
+    return float(np.max(vector_norm(jerk)))
 
 
 def _trapezoid(rates: Rates, limits: Limits) -> Law:
@@ -319,9 +322,9 @@ def time_law(rates: Rates, law: Law, t: np.ndarray, duration: float, limits: Lim
     speed, acceleration = speed / factor, acceleration / factor**2
     omega, alpha = omega / factor, alpha / factor**2
     return Timed(tau[:n] * factor, s[:n], speed[:n], acceleration[:n], omega[:n], alpha[:n],
-                 total, float(np.max(np.linalg.norm(omega, axis=-1))),
-                 float(np.max(np.linalg.norm(alpha, axis=-1))),
-                 0.0 if jerk is None else float(np.max(np.linalg.norm(jerk, axis=-1)))
+                 total, float(np.max(vector_norm(omega))),
+                 float(np.max(vector_norm(alpha))),
+                 0.0 if jerk is None else float(np.max(vector_norm(jerk)))
                  / factor**3, float(np.max(np.abs(speed))), float(np.max(np.abs(acceleration))))
 
 
@@ -329,5 +332,7 @@ def _unit_rates(rates: Rates, name: str, u: np.ndarray):
     """Return s, s', s'', omega and alpha (chain rule) at normalized times u, for T = 1."""
     s, speed, acceleration = profile(name, u)
     omega, alpha = rates(s)
+    if name == 'linear':  # s' = 1 and s'' = 0: the chain rule leaves the rates as they are
+        return s, speed, acceleration, omega, alpha
     alpha = alpha * (speed * speed)[:, None] + omega * acceleration[:, None]
     return s, speed, acceleration, omega * speed[:, None], alpha

@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation, Slerp
 import so3_interp
-from so3_interp.paths.geodesic import (ANTIPODAL_TOL, geodesic, is_antipodal,
-                                       relative_rotation_vector, sample_times)
+from so3_interp.paths.geodesic import (ANTIPODAL_TOL, geodesic, geodesic_entries,
+                                       geodesic_path, is_antipodal, relative_rotation_vector,
+                                       sample_times)
+from so3_interp.rotations.matrices import from_entries
 
 component = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False)
 rotations = st.tuples(component, component, component, component).filter(
@@ -160,3 +162,22 @@ def test_geodesic_rejects_bad_times(t, word):
         geodesic(np.eye(3), np.eye(3), t)
     assert str(info.value).startswith('t ')
     assert word in str(info.value)
+
+
+def test_one_geodesic_through_its_quaternions_equals_the_entries_and_scipys_slerp():
+    # A plan's single geodesic is sampled through quaternions: equal to rounding.
+    rotations = Rotation.random(60, random_state=5)
+    t = np.linspace(0.0, 1.0, 37)
+    for a, b in zip(rotations[::2], rotations[1::2]):
+        start, goal = a.as_matrix(), b.as_matrix()
+        r = relative_rotation_vector(start, goal)
+        one = geodesic_path(start, r, t)
+        assert np.max(np.abs(one - from_entries(geodesic_entries(start, r, t)))) < 4e-15
+        oracle = Slerp([0.0, 1.0], Rotation.concatenate([a, b]))(t).as_matrix()
+        assert np.max(np.abs(one - oracle)) < 1e-14
+
+
+def test_sample_times_are_a_fresh_array_each_call():
+    first = sample_times(5)
+    first[:] = -1.0
+    assert np.array_equal(sample_times(5), np.linspace(0.0, 1.0, 5))
