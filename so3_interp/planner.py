@@ -194,7 +194,7 @@ def _sequence(value, name: str) -> Sequence:
 def _position(value, name: str) -> np.ndarray:
     """Return a position (3,) in metres, finite and within MAX_POSITION of the origin."""
     position = exact(value, name, (3,))
-    if (np.abs(position) > MAX_POSITION).any():
+    if max(map(abs, position.tolist())) > MAX_POSITION:
         raise ValueError(f'{name} must be metres within +-{MAX_POSITION:g}, got'
                          f' {describe(position)}')
     return position
@@ -303,7 +303,7 @@ def _plan(request: PlanRequest) -> Plan:
         angles, matrices = comparison.path(candidate)
         deviations = (candidate.distances if request.norm == 'angle'
                       else distance(matrices, comparison.reference(), 'angle'))
-    deviation = float(np.max(deviations))
+    deviation = float(deviations.max())
     if tolerance > 0 and deviation > tolerance:
         raise ValueError(f'path deviates {deviation:.6g} rad from the geodesic, more than'
                          f' tolerance {tolerance!r}')

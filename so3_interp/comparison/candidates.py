@@ -112,6 +112,9 @@ class Comparison:
     # kept so that reference() and path() need not make them again.
     sampled_reference: Optional[np.ndarray] = field(default=None, repr=False, compare=False)
     sampled_line: Optional[np.ndarray] = field(default=None, repr=False, compare=False)
+    # The candidates built so far, by table index (a field, not a cached_property: a plan
+    # reads it once or twice, and cached_property's lock costs more than the lookup).
+    _built: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @cached_property
     def candidates(self) -> Tuple[Candidate, ...]:
@@ -137,20 +140,18 @@ class Comparison:
         # One reduction for all: each row sums as np.sum of that row alone, to the bit.
         return np.sum(self.distances, axis=-1)
 
-    @cached_property
-    def _built(self) -> dict:
-        return {}
-
     def _candidate(self, k: int) -> Candidate:
         """Return candidate ``k`` in table order, built once: select() needs only the one."""
         built = self._built.get(k)
         if built is None:
-            if self.starts is None:
+            if self.starts is None:  # the one line: its own sum, as the row's to the bit
                 built = Candidate(None, None, None, None, self.distances[0], self.lengths[0])
+                total = float(self.distances[0].sum())
             else:
                 built = Candidate(*LABELS[k], self.starts[k], self.steps[k], self.distances[k],
                                   self.lengths[k])
-            self._built[k] = built = _with_total(built, self.totals[k])
+                total = self.totals[k]
+            self._built[k] = built = _with_total(built, total)
         return built
 
     @property

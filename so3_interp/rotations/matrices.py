@@ -1,5 +1,7 @@
 """SO(3) basics: elementary rotations, the rotation check, projection and the angle metric."""
 
+import math
+
 import numpy as np
 
 from .validation import as_float_array, describe
@@ -80,6 +82,16 @@ def vector_norm(v: np.ndarray, keepdims: bool = False) -> np.ndarray:
     its arithmetic.
     """
     return np.sqrt(np.add.reduce(v * v, axis=-1, keepdims=keepdims))
+
+
+def largest_norm(v: np.ndarray) -> float:
+    """
+    Return ``float(np.max(np.linalg.norm(v, axis=-1)))`` of float64 vectors (..., n), to the bit.
+
+    sqrt is correctly rounded, so it is monotonic: the root of the largest sum of squares is
+    the largest root, in one numpy call fewer.
+    """
+    return math.sqrt(float(np.add.reduce(v * v, axis=-1).max()))
 
 
 def vector_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:

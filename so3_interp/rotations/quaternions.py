@@ -47,10 +47,11 @@ def normalize_quaternion(q, name: str = 'quaternion') -> np.ndarray:
 
 def _one_unit(q: list, name: str, given: np.ndarray) -> list:
     """Return :func:`normalize_quaternion` of one quaternion, by the same operations."""
-    scale = max(abs(c) for c in q)
+    x, y, z, w = q
+    scale = max(abs(x), abs(y), abs(z), abs(w))
     if not scale >= 1e-12:
         raise ValueError(f'{name} has zero length and is no rotation: {describe(given)}')
-    x, y, z, w = (c / scale for c in q)
+    x, y, z, w = x / scale, y / scale, z / scale, w / scale
     norm = math.sqrt(x * x + y * y + z * z + w * w)
     return [x / norm, y / norm, z / norm, w / norm]
 

@@ -121,8 +121,9 @@ def as_float_array(value: Any, name: str, trailing: tuple = ()) -> np.ndarray:
 def exact(value: Any, name: str, shape: tuple) -> np.ndarray:
     """Convert to a finite float64 array of exactly ``shape``: () for a number, (n,) a vector."""
     if (type(value) in (tuple, list) and len(shape) == 1 and len(value) == shape[0]
-            and all(type(v) is float and math.isfinite(v) for v in value)):
-        # Finite Python floats, as a request carries its vectors: checked without numpy.
+            and all(isinstance(v, float) and math.isfinite(v) for v in value)):
+        # Finite floats (Python's or numpy's float64), as a request carries its vectors:
+        # checked without numpy's cost per call.
         return np.array(value)
     array = as_float_array(value, name)
     if array.shape != shape:

@@ -113,7 +113,7 @@ def geodesic_rates(start: np.ndarray, rotation_vector: np.ndarray, s: np.ndarray
     """Return omega = R_a theta v and alpha = 0 (..., N, 3) of start Rot(v, s theta)."""
     omega = np.einsum('...ij,...j->...i', start, rotation_vector)
     omega = np.repeat(omega[..., None, :], s.size, axis=-2)
-    return omega, np.zeros_like(omega)
+    return omega, np.zeros(omega.shape)
 
 
 def _jacobian_coefficients(theta: np.ndarray):

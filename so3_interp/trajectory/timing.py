@@ -22,7 +22,7 @@ from typing import Callable, Optional, Tuple
 import numpy as np
 
 from .optimal import angular_jerk, Law, Limits, motion, optimal_law, seven_phase, stretch
-from ..rotations.matrices import vector_norm
+from ..rotations.matrices import largest_norm, vector_norm
 from ..rotations.validation import choice, Number
 
 PROFILES = ('linear', 'cubic', 'quintic', 'trapezoidal', 'optimal')
@@ -93,7 +93,7 @@ def profile(name: str, u: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarra
     choice(name, 'timing', PROFILES)
     u = np.asarray(u, dtype=np.float64)
     if name == 'linear':
-        return u, np.ones_like(u), np.zeros_like(u)
+        return u, np.ones(u.shape), np.zeros(u.shape)
     square, rest = u * u, 1 - u
     if name == 'cubic':
         return square * (3 - 2 * u), 6 * u * rest, 6 - 12 * u
@@ -195,7 +195,7 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
         omega = np.concatenate([omega, refined[3]])
         alpha = np.concatenate([alpha, refined[4]])
     # The peaks at T = 1 only where a rate limit reads them.
-    peaks = ((float(np.max(vector_norm(omega))), float(np.max(vector_norm(alpha))))
+    peaks = ((largest_norm(omega), largest_norm(alpha))
              if max_angular_velocity > 0 or max_angular_acceleration > 0 else (0.0, 0.0))
     total = shortest_duration(*peaks, duration, max_angular_velocity, max_angular_acceleration)
     peak_speed, peak_rate = ((1.0, 0.0) if name == 'linear' else  # s' = 1, s'' = 0
@@ -209,8 +209,8 @@ def time_path(rates: Rates, name: str, t: np.ndarray, duration: float,
     omega = omega / total
     alpha = alpha / total**2
     return Timed(t * total, s[:n], speed[:n] / total, acceleration[:n] / total**2,
-                 omega[:n], alpha[:n], total, float(np.max(vector_norm(omega))),
-                 float(np.max(vector_norm(alpha))), jerk / total**3,
+                 omega[:n], alpha[:n], total, largest_norm(omega),
+                 largest_norm(alpha), jerk / total**3,
                  peak_speed / total, peak_rate / total**2)
 
 
@@ -251,7 +251,7 @@ def _unit_jerk(rates: Rates, u: np.ndarray) -> float:
     s, speed, acceleration = profile('quintic', u)
     third = 60 + u * (360 * u - 360)
     jerk = angular_jerk(rates, s, speed, acceleration, third, *rates(s))
-    return float(np.max(vector_norm(jerk)))
+    return largest_norm(jerk)
 
 
 def _trapezoid(rates: Rates, limits: Limits) -> Law:
@@ -322,9 +322,9 @@ def time_law(rates: Rates, law: Law, t: np.ndarray, duration: float, limits: Lim
     speed, acceleration = speed / factor, acceleration / factor**2
     omega, alpha = omega / factor, alpha / factor**2
     return Timed(tau[:n] * factor, s[:n], speed[:n], acceleration[:n], omega[:n], alpha[:n],
-                 total, float(np.max(vector_norm(omega))),
-                 float(np.max(vector_norm(alpha))),
-                 0.0 if jerk is None else float(np.max(vector_norm(jerk)))
+                 total, largest_norm(omega),
+                 largest_norm(alpha),
+                 0.0 if jerk is None else largest_norm(jerk)
                  / factor**3, float(np.max(np.abs(speed))), float(np.max(np.abs(acceleration))))
 
 

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 from so3_interp.rotations.axis_angle import log_rotation
-from so3_interp.rotations.matrices import vector_cross, vector_norm
+from so3_interp.rotations.matrices import largest_norm, vector_cross, vector_norm
 from so3_interp.rotations.quaternions import (FEW, matrix_from_quaternion, normalize_quaternion,
                                               quaternion_from_rotation)
 
@@ -87,10 +87,11 @@ vectors = st.lists(st.floats(-1e150, 1e150), min_size=3, max_size=3).map(np.arra
 
 
 @given(st.lists(vectors, min_size=1, max_size=5), st.lists(vectors, min_size=1, max_size=5))
-def test_vector_norm_and_cross_are_numpys_to_the_bit(first, second):
+def test_vector_norm_largest_norm_and_cross_are_numpys_to_the_bit(first, second):
     a, b = np.array(first), np.array(second[:1] * len(first))
     assert np.array_equal(vector_norm(a), np.linalg.norm(a, axis=-1))
     assert np.array_equal(vector_norm(a, keepdims=True),
                           np.linalg.norm(a, axis=-1, keepdims=True))
+    assert largest_norm(a) == float(np.max(np.linalg.norm(a, axis=-1)))
     assert np.array_equal(vector_cross(a, b), np.cross(a, b))
     assert np.array_equal(vector_cross(a[:, None, :], b[None]), np.cross(a[:, None, :], b[None]))
