@@ -39,27 +39,17 @@ def short_and_long(start: np.ndarray, goal: np.ndarray):
     return short, np.where(short > 0, short - TWO_PI, short + TWO_PI)
 
 
-def steps(start: np.ndarray, goal: np.ndarray) -> np.ndarray:
-    """Increments (..., 4, 8, 3) of the 32 candidates between boundaries (..., 4, 8, 3)."""
-    short, long = short_and_long(start, goal)
-    return np.where(LONG_WAY, long, short)
-
-
-def transition_boundaries(start_sets: np.ndarray, goal_sets: np.ndarray):
-    """Start and goal angles (..., 4, 8, 3) of all 32 candidates from the sets (..., 2, 3)."""
-    shape = np.broadcast_shapes(start_sets.shape[:-2], goal_sets.shape[:-2]) + (4, 8, 3)
-    start = np.broadcast_to(start_sets[..., START_ROWS, None, :], shape)
-    goal = np.broadcast_to(goal_sets[..., GOAL_ROWS, None, :], shape)
-    return start, goal
-
-
 def candidate_lines(start_sets: np.ndarray, goal_sets: np.ndarray) -> tuple:
     """
-    Return starts and steps (..., 4, 8, 3) of the 32 candidates, then :func:`shared_lines`.
+    Return starts and steps (..., 4, 8, 3) of the 32 candidates, then their 8 lines per angle.
 
-    From solution sets (..., 2, 3) of one shape, as :func:`transition_boundaries`,
-    :func:`steps` and :func:`shared_lines` in turn give them, but each angle's two ways are
-    found once per transition instead of once per candidate.
+    From solution sets (..., 2, 3) of one shape: each transition's start and goal angles,
+    each angle's short and long step between them (:func:`short_and_long`, the combination
+    choosing per angle, LONG_WAY), found once per transition.  A candidate's angle depends
+    only on its transition and its own way, so the lines are starts (3, ..., 4, 1) and steps
+    (3, ..., 4, 2), angle first, with the shapes in which angle m's lines broadcast to
+    (..., 4, 2, 2, 2), the ways of alpha, beta, phi last (the COMBINATIONS order), for
+    :func:`measure_euler_lines`.
     """
     first = start_sets[..., START_ROWS, :]
     short, long = short_and_long(first, goal_sets[..., GOAL_ROWS, :])
@@ -80,22 +70,6 @@ def euler_line(start: np.ndarray, step: np.ndarray, t: np.ndarray, sequence: str
     """Angles (..., N, 3), normalized, and matrices (..., N, 3, 3) of start + t * step."""
     angles = normalize_angles(start[..., None, :] + t[:, None] * step[..., None, :])
     return angles, euler_to_matrix(angles, sequence, extrinsic)
-
-
-def shared_lines(start: np.ndarray, step: np.ndarray):
-    """
-    Reduce the 32 candidates' starts and steps (..., 4, 8, 3) to 8 lines per angle.
-
-    A candidate's angle depends only on its transition and on its own way (S or L): return
-    starts (3, ..., 4, 1) and steps (3, ..., 4, 2), angle first, and the shapes in which
-    angle m's lines broadcast to (..., 4, 2, 2, 2), the ways of alpha, beta, phi last (the
-    COMBINATIONS order), for :func:`measure_euler_lines`.
-    """
-    lead = start.shape[:-3]
-    step = step.reshape(lead + (4, 2, 2, 2, 3))
-    ways = (step[..., :, 0, 0, 0], step[..., 0, :, 0, 1], step[..., 0, 0, :, 2])
-    shapes = [lead + (4,) + tuple(2 if k == m else 1 for k in range(3)) for m in range(3)]
-    return np.moveaxis(start[..., 0, :], -1, 0)[..., None], np.stack(ways), shapes
 
 
 def measure_euler_lines(start: np.ndarray, step: np.ndarray, t: np.ndarray, sequence: str,

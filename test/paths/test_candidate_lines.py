@@ -3,9 +3,43 @@
 import numpy as np
 import pytest
 from so3_interp.comparison.near_lock import snap_ends, snap_to_lock
-from so3_interp.paths.lines import candidate_lines, shared_lines, steps, transition_boundaries
+from so3_interp.paths.lines import (candidate_lines, GOAL_ROWS, LONG_WAY, short_and_long,
+                                    START_ROWS)
 from so3_interp.rotations.euler import euler_to_matrix, solve_euler
 from so3_interp.rotations.sequences import SEQUENCES
+
+
+# The 32 candidates' lines as they were built before issue 25, in three steps: the oracle of
+# candidate_lines, which builds them in one pass (test_lines.py tests their rules).
+
+def steps(start: np.ndarray, goal: np.ndarray) -> np.ndarray:
+    """Return the increments (..., 4, 8, 3) of the 32 candidates between their boundaries."""
+    short, long = short_and_long(start, goal)
+    return np.where(LONG_WAY, long, short)
+
+
+def transition_boundaries(start_sets: np.ndarray, goal_sets: np.ndarray):
+    """Return the start and goal angles (..., 4, 8, 3) of the 32 candidates from the sets."""
+    shape = np.broadcast_shapes(start_sets.shape[:-2], goal_sets.shape[:-2]) + (4, 8, 3)
+    start = np.broadcast_to(start_sets[..., START_ROWS, None, :], shape)
+    goal = np.broadcast_to(goal_sets[..., GOAL_ROWS, None, :], shape)
+    return start, goal
+
+
+def shared_lines(start: np.ndarray, step: np.ndarray):
+    """
+    Reduce the 32 candidates' starts and steps (..., 4, 8, 3) to 8 lines per angle.
+
+    A candidate's angle depends only on its transition and on its own way (S or L): return
+    starts (3, ..., 4, 1) and steps (3, ..., 4, 2), angle first, and the shapes in which
+    angle m's lines broadcast to (..., 4, 2, 2, 2), the ways of alpha, beta, phi last (the
+    COMBINATIONS order).
+    """
+    lead = start.shape[:-3]
+    step = step.reshape(lead + (4, 2, 2, 2, 3))
+    ways = (step[..., :, 0, 0, 0], step[..., 0, :, 0, 1], step[..., 0, 0, :, 2])
+    shapes = [lead + (4,) + tuple(2 if k == m else 1 for k in range(3)) for m in range(3)]
+    return np.moveaxis(start[..., 0, :], -1, 0)[..., None], np.stack(ways), shapes
 
 
 @pytest.mark.parametrize('lead', [(), (5,), (2, 3)])

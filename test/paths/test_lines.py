@@ -8,8 +8,8 @@ import pytest
 from scipy.spatial.transform import Rotation, Slerp
 import so3_interp
 from so3_interp.paths.lines import (COMBINATIONS, euler_line, LONG_WAY, quaternion_line,
-                                    rotation_vector_line, short_and_long, steps,
-                                    transition_boundaries, TRANSITIONS)
+                                    rotation_vector_line, short_and_long, TRANSITIONS)
+from test_candidate_lines import steps, transition_boundaries
 
 TWO_PI = 2.0 * np.pi
 normalized = st.floats(0.0, TWO_PI, exclude_max=True)
