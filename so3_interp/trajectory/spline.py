@@ -114,7 +114,7 @@ _TURN = np.array([0, 6, 2, 3, 0, 4, 5, 1, 0])
 
 Samples = Tuple[np.ndarray, np.ndarray, np.ndarray]
 #: The pieces (n,) and times into them (n,) of samples, their R (n, 3, 3) or None and their
-#: omega and alpha (n, 3) each, or None: what :meth:`RotationSpline._evaluate` returns.
+#: omega and alpha (n, 3) each, or None: what :meth:`RotationSpline.evaluate` returns.
 Evaluated = Tuple[np.ndarray, np.ndarray, Optional[np.ndarray],
                   Optional[Tuple[np.ndarray, np.ndarray]]]
 
@@ -125,8 +125,9 @@ class RotationSpline:
 
     ``times`` must be finite and strictly increasing, K >= 2, and each matrix a rotation
     (``check_rotation``); anything else is a ValueError naming the argument.  Attributes,
-    read-only copies: ``times`` (K,), ``matrices`` (K, 3, 3) and ``knot_angular_velocities``
-    (K, 3), omega at the knots in rad/s, fixed frame.  ``start_rate`` (3,), finite, rad/s in
+    read-only copies: ``times`` (K,), ``steps`` (K - 1,) between them, ``matrices``
+    (K, 3, 3) and ``knot_angular_velocities`` (K, 3), omega at the knots in rad/s, fixed
+    frame.  ``start_rate`` (3,), finite, rad/s in
     the fixed frame, is omega at the first knot instead of scipy's end condition there
     (module docstring); None keeps scipy's.  Calling it samples it (see
     :meth:`__call__`): at the knots it gives the waypoints back, exactly but for the last,
@@ -154,7 +155,7 @@ class RotationSpline:
         Return the spline of waypoints checked already: the fast path of callers that did.
 
         The constructor checks its arguments for public callers; the planner and a moving
-        start's retries (:meth:`_with_start_rate`) have checked them, and need not pay for
+        start's retries (:meth:`with_start_rate`) have checked them, and need not pay for
         it, nor for the segments' d again, which ``motion`` (K - 1, 3) gives if not None
         (``relative_rotation_vector(matrices[:-1], matrices[1:])``).  ``times`` must be
         float64 (K,), K >= 2, at least MIN_STEP apart, ``matrices`` float64 rotations
@@ -166,7 +167,7 @@ class RotationSpline:
                       else motion, start_rate)
         return spline
 
-    def _with_start_rate(self, start_rate: np.ndarray) -> 'RotationSpline':
+    def with_start_rate(self, start_rate: np.ndarray) -> 'RotationSpline':
         """Return the spline through the same waypoints leaving at ``start_rate`` (3,)."""
         return RotationSpline.from_checked(self.times, self.matrices, start_rate, self._deltas.T)
 
@@ -179,7 +180,8 @@ class RotationSpline:
             array.setflags(write=False)
         # Component-first, segment or knot last, here and below: numpy loops along the
         # segments, not over 3 x 3 blocks.
-        self._steps, self._deltas = steps, np.ascontiguousarray(motion.T)
+        self.steps, self._deltas = np.array(steps), np.ascontiguousarray(motion.T)
+        self.steps.setflags(write=False)
         deltas = self._deltas
         first = None
         if start_rate is not None:
@@ -216,11 +218,11 @@ class RotationSpline:
         and alpha as far as the knot rates have converged.
         """
         t = as_float_array(t, 't')
-        _, _, matrices, rates = self._evaluate(self._check(t))
+        _, _, matrices, rates = self.evaluate(self.check_times(t))
         return (matrices.reshape(t.shape + (3, 3)), rates[0].reshape(t.shape + (3,)),
                 rates[1].reshape(t.shape + (3,)))
 
-    def _check(self, t: np.ndarray) -> np.ndarray:
+    def check_times(self, t: np.ndarray) -> np.ndarray:
         """Return finite float64 times t (...) flat (n,) if within the knots, else ValueError."""
         flat = t.reshape(-1)
         outside = (flat < self.times[0]) | (flat > self.times[-1])
@@ -230,7 +232,7 @@ class RotationSpline:
                              f' {float(flat[np.argmax(outside)])!r}')
         return flat
 
-    def _evaluate(self, t: np.ndarray, matrices: bool = True, rates: bool = True) -> Evaluated:
+    def evaluate(self, t: np.ndarray, matrices: bool = True, rates: bool = True) -> Evaluated:
         """
         Sample the spline at checked times t (n,) within the knots (:meth:`__call__`).
 

@@ -262,8 +262,8 @@ def time_spline(spline: RotationSpline, tau, max_angular_velocity: float = 0.0,
                          ' spline: its linear timing starts and stops at full speed')
     tau = np.asarray(tau, dtype=np.float64)
     # The spline's pieces and times into them come along with its samples, found once.
-    piece, local, matrices, (omega, alpha) = spline._evaluate(
-        spline._check(as_float_array(tau, 't')))
+    piece, local, matrices, (omega, alpha) = spline.evaluate(
+        spline.check_times(as_float_array(tau, 't')))
     piece, local = piece.reshape(tau.shape), local.reshape(tau.shape)
     matrices, omega, alpha = (matrices.reshape(tau.shape + (3, 3)),
                               omega.reshape(tau.shape + (3,)), alpha.reshape(tau.shape + (3,)))
@@ -275,7 +275,7 @@ def time_spline(spline: RotationSpline, tau, max_angular_velocity: float = 0.0,
                                max_angular_acceleration,
                                float(spline.times[-1] - spline.times[0]))
     # The segment's position line moves uniformly in time between its knots.
-    steps = spline._steps[piece]
+    steps = spline.steps[piece]
     return Through(tau=(tau - spline.times[0]) * factor,
                    knots=(spline.times - spline.times[0]) * factor,
                    s=local / steps, speed=1.0 / (factor * steps),
@@ -331,7 +331,7 @@ def _optimal_spline(spline: RotationSpline, tau: np.ndarray, limits: Limits,
     return Through(tau=timed.tau, knots=arrivals[-1] * factor,
                    s=(local - times[piece]) / steps, speed=timed.speed * span / steps,
                    acceleration=timed.acceleration * span / steps, angles=None,
-                   matrices=spline._evaluate(local, rates=False)[2],
+                   matrices=spline.evaluate(local, rates=False)[2],
                    angular_velocity=timed.angular_velocity,
                    angular_acceleration=timed.angular_acceleration,
                    jumps=np.zeros(times.size), peak_angular_velocity=timed.peak_angular_velocity,
@@ -345,7 +345,7 @@ def _spline_rates(spline: RotationSpline, s: np.ndarray) -> Tuple[np.ndarray, np
     span = float(times[-1] - times[0])
     # Within the knots to rounding (t_0 + span may land an ulp beyond t_K-1): no checks.
     t = times[0] + np.clip(s, 0.0, 1.0) * span
-    omega, alpha = spline._evaluate(t.reshape(-1), matrices=False)[3]
+    omega, alpha = spline.evaluate(t.reshape(-1), matrices=False)[3]
     return omega.reshape(t.shape + (3,)) * span, alpha.reshape(t.shape + (3,)) * span**2
 
 
@@ -380,7 +380,7 @@ def _moving_start(spline: RotationSpline, start: np.ndarray, limits: Limits,
     scale, refusal = base, None
     while refusal is None or scale * lead <= MAX_LEAD:
         try:
-            moving = spline._with_start_rate(scale * start)
+            moving = spline.with_start_rate(scale * start)
         except ValueError:
             if refusal is None:
                 raise
@@ -448,16 +448,16 @@ def _search(spline: RotationSpline, peaks: List[float]) -> List[float]:
     largest |omega| and the largest |alpha| (:func:`time_spline`).
     """
     knots = spline.times
-    cell = spline._steps[:, None] / (COARSE_GRID - 1)
+    cell = spline.steps[:, None] / (COARSE_GRID - 1)
     coarse = (knots[:-1, None] + cell * np.arange(COARSE_GRID)).ravel()
     # The rates alone, of points within the knots: no checks, no matrices.
-    coarse_rates = spline._evaluate(np.minimum(coarse, knots[-1]), matrices=False)[3]
+    coarse_rates = spline.evaluate(np.minimum(coarse, knots[-1]), matrices=False)[3]
     for k, rates in enumerate(coarse_rates):
         norms = np.linalg.norm(rates, axis=-1)
         at = int(np.argmax(norms))
         width = cell[min(at // COARSE_GRID, len(cell) - 1), 0]
         local = np.clip(coarse[at] + np.linspace(-width, width, LOCAL_GRID), knots[0],
                         knots[-1])
-        refined = spline._evaluate(local, matrices=False)[3][k]
+        refined = spline.evaluate(local, matrices=False)[3][k]
         peaks[k] = max(peaks[k], norms.max(), np.linalg.norm(refined, axis=-1).max())
     return peaks
